@@ -91,3 +91,48 @@ def test_bad_parameters(arm7):
         TaskStream(arm7, step_fraction=0.0)
     with pytest.raises(KinlearnError, match="workspace"):
         next(TaskStream(arm7, delta_min=5.0, max_increments=2000))
+
+
+def _reference_walk(task_kin, seed, n, delta_min=0.10, border=0.10, step_fraction=0.01):
+    """The generator as first written, in plain NumPy: the compiled walk must equal it bit for bit."""
+    robot = task_kin.robot
+    span = robot.upper - robot.lower
+    lo, hi = robot.lower + border * span, robot.upper - border * span
+    step = step_fraction * float(np.min(span))
+    rng = np.random.default_rng(seed)
+
+    def direction(size):
+        d = np.asarray(rng.standard_normal(size), dtype=np.float64)
+        return d * (step / float(np.linalg.norm(d)))
+
+    q = rng.uniform(lo, hi)
+    p = task_kin.position(q)
+    d = direction(q.shape[0])
+    out = []
+    for _ in range(n):
+        q0, p0 = q, p
+        while True:
+            qn = q + d
+            if np.any(qn < lo) or np.any(qn > hi):
+                d = direction(q.shape[0])
+                continue
+            q = qn
+            p = task_kin.position(q)
+            e = p - p0
+            if e @ e > delta_min ** 2:
+                break
+        out.append((q0.copy(), q.copy(), p.copy()))
+    return out
+
+
+@pytest.mark.parametrize(("robot", "space", "seed", "delta"), [
+    ("arm7", "cartesian", 0, 0.10), ("arm7", "egocentric", 424242, 0.10),
+    ("planar2", "cartesian", 5, 0.05), ("icub-left-arm-neck", "cartesian", 1, 0.05)])
+def test_walk_equals_the_reference_bit_for_bit(robot, space, seed, delta):
+    tk = TaskKinematics.of(load_robot(robot), space)
+    stream = TaskStream(tk, seed=seed, delta_min=delta)
+    ref = _reference_walk(tk, seed, 150, delta_min=delta)
+    for t, (q0, q1, p1) in zip(itertools.islice(stream, 150), ref, strict=True):
+        assert np.array_equal(t.q_start, q0)
+        assert np.array_equal(t.q_goal, q1)
+        assert np.array_equal(t.p_target, p1)

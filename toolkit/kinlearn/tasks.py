@@ -22,6 +22,7 @@ import math
 from collections.abc import Iterator
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from kinlearn.errors import ConfigError, KinlearnError
@@ -29,6 +30,20 @@ from kinlearn.kinematics import TaskKinematics
 from kinlearn.learning.types import FloatArray
 
 __all__ = ["Task", "TaskStream", "test_set"]
+
+
+@numba.njit(cache=True)
+def _advance(q: FloatArray, d: FloatArray, lo: FloatArray,
+             hi: FloatArray) -> tuple[FloatArray, bool]:  # pragma: no cover - compiled
+    """q + d and whether it leaves the box [lo, hi] (the same IEEE sums as NumPy's q + d)."""
+    qn = np.empty_like(q)
+    outside = False
+    for i in range(q.shape[0]):
+        v = q[i] + d[i]
+        qn[i] = v
+        if v < lo[i] or v > hi[i]:
+            outside = True
+    return qn, outside
 
 
 @dataclass(frozen=True)
@@ -96,7 +111,7 @@ class TaskStream:
 
     def _direction(self) -> FloatArray:
         d = np.asarray(self.rng.standard_normal(self._q.shape[0]), dtype=np.float64)
-        return d * (self.step / float(np.linalg.norm(d)))
+        return d * (self.step / math.sqrt(d.dot(d)))   # np.linalg.norm's own formula
 
     def __iter__(self) -> Iterator[Task]:
         return self
@@ -107,8 +122,8 @@ class TaskStream:
         lo, hi, d2 = self.lower, self.upper, self.delta_min ** 2
         position = self.task_kin.position
         for _ in range(self.max_increments):
-            qn = q + self._dir
-            if np.any(qn < lo) or np.any(qn > hi):
+            qn, outside = _advance(q, self._dir, lo, hi)   # one compiled call, not three
+            if outside:
                 self._dir = self._direction()
                 continue
             q = qn
