@@ -35,7 +35,7 @@ __all__ = ["Task", "TaskStream", "test_set"]
 @numba.njit(cache=True)
 def _advance(q: FloatArray, d: FloatArray, lo: FloatArray,
              hi: FloatArray) -> tuple[FloatArray, bool]:  # pragma: no cover - compiled
-    """q + d and whether it leaves the box [lo, hi] (the same IEEE sums as NumPy's q + d)."""
+    """Return q + d and whether it leaves the box [lo, hi] (the same IEEE sums as NumPy's q + d)."""
     qn = np.empty_like(q)
     outside = False
     for i in range(q.shape[0]):
