@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit
 
 from kinlearn_xcsf import params as P
-from kinlearn_xcsf.fields import sqdist
+from kinlearn_xcsf.fields import sqdist_rows
 from kinlearn_xcsf.models import reset_gain_at
 from kinlearn_xcsf.population import SIZE, Population, remove_slot
 
@@ -45,6 +45,7 @@ def greedy_compaction(pop: Population, prm: np.ndarray) -> int:
     cand = cand[:nc]
     order = cand[np.argsort(pop.err[cand], kind="mergesort")]
     dead = pop.mark
+    tri, center = pop.tri, pop.center
     for j in range(size):
         dead[j] = 0  # 0 alive and not yet processed, 1 absorbed, 2 processed subsumer
     for a in order:
@@ -55,7 +56,7 @@ def greedy_compaction(pop: Population, prm: np.ndarray) -> int:
         for b in range(size):
             if dead[b] != 0:
                 continue
-            if sqdist(pop, b, ca) <= 1.0:
+            if sqdist_rows(tri[b], center[b], ca) <= 1.0:
                 pop.num[a] += pop.num[b]
                 pop.num[b] = 0
                 dead[b] = 1

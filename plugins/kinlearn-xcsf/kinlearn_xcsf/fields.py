@@ -70,6 +70,7 @@ def angles_from_rotation(V: np.ndarray, out: np.ndarray) -> None:
 def refresh_shape(pop: Population, j: int) -> None:
     """Recompute rot, tri, trit, centert, logvol, ct32, iht32 of slot ``j`` (from its genotype)."""
     n = pop.center.shape[1]
+    pop.reuse[0] = -1  # a recorded match set no longer describes the population
     V = pop.rot[j]
     rotation_from_angles(pop.angles[j], n, V)
     r = pop.radii[j]
@@ -134,9 +135,17 @@ def refresh_shape(pop: Population, j: int) -> None:
 @njit(cache=True)
 def sqdist(pop: Population, j: int, x: np.ndarray) -> float:
     """Squared ellipsoidal distance d^2 of x to RF j (<= 1: inside)."""
+    return sqdist_rows(pop.tri[j], pop.center[j], x)
+
+
+@njit(cache=True)
+def sqdist_rows(R: np.ndarray, c: np.ndarray, x: np.ndarray) -> float:
+    """:func:`sqdist` from one RF's packed triangle R (n(n+1)/2,) and center c (n,).
+
+    Loops call the array forms: passing the population tuple (thirty-odd arrays) to a
+    separately compiled function costs about half a microsecond per call.
+    """
     n = x.shape[0]
-    R = pop.tri[j]
-    c = pop.center[j]
     s = 0.0
     p = 0
     for r in range(n):
@@ -156,9 +165,13 @@ def inside(pop: Population, j: int, x: np.ndarray) -> bool:
     The rows are summed in the same order as in sqdist and every term is non-negative,
     so the decision is exactly that of the full sum.
     """
+    return inside_rows(pop.tri[j], pop.center[j], x)
+
+
+@njit(cache=True)
+def inside_rows(R: np.ndarray, c: np.ndarray, x: np.ndarray) -> bool:
+    """:func:`inside` from one RF's packed triangle R and center c (see sqdist_rows)."""
     n = x.shape[0]
-    R = pop.tri[j]
-    c = pop.center[j]
     s = 0.0
     p = 0
     for r in range(n):
@@ -305,12 +318,40 @@ def match(pop: Population, x: np.ndarray, out: np.ndarray) -> int:
                 m += 1
         return m
     k = 0
+    tri, center = pop.tri, pop.center
     for q in range(m):
         j = out[q]
-        if inside(pop, j, x):
+        if inside_rows(tri[j], center[j], x):
             out[k] = j
             k += 1
     return k
+
+
+@njit(cache=True)
+def record_match(pop: Population, x: np.ndarray, nm: int) -> None:
+    """Note that pop.midx[:nm] is the match set of x for the population as it is now."""
+    for i in range(x.shape[0]):
+        pop.reusex[i] = x[i]
+    pop.reuse[0] = nm
+
+
+@njit(cache=True)
+def recorded_match(pop: Population, x: np.ndarray) -> int:
+    """Size of the recorded match set in pop.midx if it is that of x, else -1.
+
+    Valid because nothing that changes a shape or a slot happened since it was recorded
+    (those reset pop.reuse), and equal inputs match the same RFs: match() is a function of
+    x and the population, and its test and the WIDE hint it writes depend on x only
+    through x - c (signed zeros give the same squares), for the same iteration count T.
+    """
+    nm = pop.reuse[0]
+    if nm < 0:
+        return -1
+    r = pop.reusex
+    for i in range(x.shape[0]):
+        if x[i] != r[i]:
+            return -1
+    return nm
 
 
 @njit(cache=True)
@@ -328,7 +369,8 @@ def nearest_from_ratios(pop: Population, x: np.ndarray, min_exp: int) -> int:
             first, first_r = j, rho[j]
     if first < 0:
         return -1
-    best, best_d2 = first, sqdist(pop, first, x)
+    tri, center, exp = pop.tri, pop.center, pop.exp
+    best, best_d2 = first, sqdist_rows(tri[first], center[first], x)
     bound = np.float32(np.sqrt(best_d2))
     cand = pop.mark
     m = 0
@@ -337,9 +379,9 @@ def nearest_from_ratios(pop: Population, x: np.ndarray, min_exp: int) -> int:
         m += rho[j] < bound
     for q in range(m):
         j = cand[q]
-        if j == first or pop.exp[j] < min_exp:
+        if j == first or exp[j] < min_exp:
             continue
-        d2 = sqdist(pop, j, x)
+        d2 = sqdist_rows(tri[j], center[j], x)
         if d2 < best_d2:
             best, best_d2 = j, d2
     return best
@@ -364,11 +406,12 @@ def contains_axes(pop: Population, b: int, a: int) -> bool:
     n = pop.center.shape[1]
     p = np.empty(n)
     V = pop.rot[a]
+    Rb, cb = pop.tri[b], pop.center[b]
     for i in range(n):
         for sgn in (1.0, -1.0):
             for r in range(n):
                 p[r] = pop.center[a, r] + sgn * pop.radii[a, i] * V[r, i]
-            if sqdist(pop, b, p) > 1.0:
+            if sqdist_rows(Rb, cb, p) > 1.0:
                 return False
     return True
 
@@ -384,7 +427,7 @@ def contains(pop: Population, b: int, a: int) -> bool:
     ra, rb = pop.radii[a], pop.radii[b]
     if np.max(ra) > np.max(rb) * (1.0 + 1e-12):
         return False  # sigma_max(T) >= max(ra) / max(rb) > 1
-    if sqdist(pop, b, pop.center[a]) > 1.0 + 1e-12:
+    if sqdist_rows(pop.tri[b], pop.center[b], pop.center[a]) > 1.0 + 1e-12:
         return False
     Va, Vb = pop.rot[a], pop.rot[b]
     T = np.empty((n, n))

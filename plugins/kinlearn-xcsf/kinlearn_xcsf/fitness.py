@@ -11,8 +11,8 @@ import numpy as np
 from numba import njit
 
 from kinlearn_xcsf import params as P
-from kinlearn_xcsf.history import store
-from kinlearn_xcsf.models import mean_abs_error, rls_update
+from kinlearn_xcsf.history import store_row
+from kinlearn_xcsf.models import abs_error, rls_step
 from kinlearn_xcsf.population import Population
 
 
@@ -26,22 +26,26 @@ def update_match_set(pop: Population, midx: np.ndarray, nm: int, x: np.ndarray,
     beta = prm[P.BETA]
     lam = prm[P.RLS_LAMBDA]
     posterior = prm[P.POSTERIOR] > 0
+    # the arrays, not the population tuple, go into the per-RF calls (see models.rls_step)
+    num, exp, err, msize = pop.num, pop.exp, pop.err, pop.msize
+    gain, coef = pop.gain, pop.beta
+    hist, hcount, hhead = pop.hist, pop.hcount, pop.hhead
     set_num = 0
     for q in range(nm):
-        set_num += pop.num[midx[q]]
-    pu = np.empty(pop.gain.shape[1])
+        set_num += num[midx[q]]
+    pu = np.empty(gain.shape[1])
     for q in range(nm):
         j = midx[q]
-        pop.exp[j] += 1
-        rate = max(1.0 / pop.exp[j], beta)
+        exp[j] += 1
+        rate = max(1.0 / exp[j], beta)
         if posterior:
-            rls_update(pop, j, u, y, lam, pu)
-        e = mean_abs_error(pop, j, u, y)
-        pop.err[j] += rate * (e - pop.err[j])
-        pop.msize[j] += rate * (set_num - pop.msize[j])
+            rls_step(gain[j], coef[j], u, y, lam, pu)
+        e = abs_error(coef[j], u, y)
+        err[j] += rate * (e - err[j])
+        msize[j] += rate * (set_num - msize[j])
         if not posterior:
-            rls_update(pop, j, u, y, lam, pu)
-        store(pop, j, x, u, y)
+            rls_step(gain[j], coef[j], u, y, lam, pu)
+        store_row(hist, hcount, hhead, j, x, u, y)
 
 
 @njit(cache=True)

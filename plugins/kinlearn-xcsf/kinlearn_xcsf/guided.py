@@ -15,7 +15,7 @@ from numba import njit
 
 from kinlearn_xcsf import params as P
 from kinlearn_xcsf.fields import angles_from_rotation
-from kinlearn_xcsf.models import mean_abs_error
+from kinlearn_xcsf.models import abs_error
 from kinlearn_xcsf.population import Population
 
 
@@ -37,9 +37,10 @@ def guided_mutate(pop: Population, child: int, parent: int, prm: np.ndarray) -> 
     wsum = 0.0
     dx = np.empty(n)
     d = pop.beta.shape[1]
+    Bp = pop.beta[parent]
     for s in range(cnt):
         row = pop.hist[parent, s]
-        e = mean_abs_error(pop, parent, row[n:n + d], row[n + d:])
+        e = abs_error(Bp, row[n:n + d], row[n + d:])
         w = cap if e * e * cap <= eps0 * eps0 else (eps0 / e) ** 2
         wsum += w
         for i in range(n):

@@ -11,28 +11,39 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from kinlearn_xcsf.fields import sqdist
+from kinlearn_xcsf.fields import sqdist_rows
 from kinlearn_xcsf.population import Population
 
 
 @njit(cache=True)
 def store(pop: Population, j: int, x: np.ndarray, u: np.ndarray, y: np.ndarray) -> None:
     """Append (x, u, y) to RF j's ring buffer (no-op when K = 0)."""
-    K = pop.hist.shape[1]
+    store_row(pop.hist, pop.hcount, pop.hhead, j, x, u, y)
+
+
+@njit(cache=True)
+def store_row(hist: np.ndarray, hcount: np.ndarray, hhead: np.ndarray, j: int, x: np.ndarray,
+              u: np.ndarray, y: np.ndarray) -> None:
+    """:func:`store` on the arrays pop.hist, pop.hcount, pop.hhead.
+
+    Hot loops call this array form: passing the population tuple (thirty-odd arrays) to a
+    separately compiled function costs about half a microsecond per call.
+    """
+    K = hist.shape[1]
     if K == 0:
         return
-    h = pop.hhead[j]
+    h = hhead[j]
     n, d = x.shape[0], u.shape[0]
-    row = pop.hist[j, h]
+    row = hist[j, h]
     for i in range(n):
         row[i] = x[i]
     for i in range(d):
         row[n + i] = u[i]
     for i in range(y.shape[0]):
         row[n + d + i] = y[i]
-    pop.hhead[j] = (h + 1) % K
-    if pop.hcount[j] < K:
-        pop.hcount[j] += 1
+    hhead[j] = (h + 1) % K
+    if hcount[j] < K:
+        hcount[j] += 1
 
 
 @njit(cache=True)
@@ -52,7 +63,7 @@ def keep_inside(pop: Population, j: int) -> None:
         start = 0
     for s in range(c):
         src = (start + s) % K
-        if sqdist(pop, j, pop.hist[j, src, :n]) <= 1.0:
+        if sqdist_rows(pop.tri[j], pop.center[j], pop.hist[j, src, :n]) <= 1.0:
             if kept != src:
                 _move(pop.hist, j, src, kept)
             kept += 1

@@ -34,7 +34,12 @@ def predict_slot(pop: Population, j: int, u: np.ndarray, out: np.ndarray) -> Non
 @njit(cache=True)
 def mean_abs_error(pop: Population, j: int, u: np.ndarray, y: np.ndarray) -> float:
     """Mean over outputs of |y - beta_j^T u|."""
-    B = pop.beta[j]
+    return abs_error(pop.beta[j], u, y)
+
+
+@njit(cache=True)
+def abs_error(B: np.ndarray, u: np.ndarray, y: np.ndarray) -> float:
+    """Mean over outputs of |y - B^T u| for one RF's coefficients B (d, k)."""
     d, k = B.shape
     e = 0.0
     for o in range(k):
@@ -49,8 +54,17 @@ def mean_abs_error(pop: Population, j: int, u: np.ndarray, y: np.ndarray) -> flo
 def rls_update(pop: Population, j: int, u: np.ndarray, y: np.ndarray, lam: float,
                pu: np.ndarray) -> None:
     """One RLS step of slot j on (u, y) in place; ``pu`` is a (d,) scratch buffer."""
-    P = pop.gain[j]
-    B = pop.beta[j]
+    rls_step(pop.gain[j], pop.beta[j], u, y, lam, pu)
+
+
+@njit(cache=True)
+def rls_step(P: np.ndarray, B: np.ndarray, u: np.ndarray, y: np.ndarray, lam: float,
+             pu: np.ndarray) -> None:
+    """:func:`rls_update` on one RF's gain P (d, d) and coefficients B (d, k).
+
+    Hot loops call this array form: passing the population tuple to a separately
+    compiled function costs about half a microsecond per call.
+    """
     d, k = B.shape
     denom = lam
     for a in range(d):

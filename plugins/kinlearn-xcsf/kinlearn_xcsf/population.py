@@ -38,6 +38,10 @@ hist       (C, K, W)     ring buffer of the last K samples for guided mutation, 
                          [x (n) | u (d) | y (k)], W = n + d + k
 hcount     (C,)          samples in the ring buffer (<= K)
 hhead      (C,)          next write position of the ring buffer
+reusex     (n,)          the input of the match set that pop.midx holds (see reuse)
+reuse      (1,)          size of the match set of reusex in pop.midx[:reuse], -1 if midx
+                         holds none valid for the current population (any new, removed
+                         or reshaped slot sets -1)
 =========  ============  ==================================================================
 
 ``meta`` holds SIZE (live slots), T (learning iterations), NUMSUM (sum of numerosities)
@@ -78,7 +82,7 @@ FIELDS = (
     ("num", "i8", "C"), ("exp", "i8", "C"), ("ts", "i8", "C"), ("hcount", "i8", "C"),
     ("hhead", "i8", "C"), ("meta", "i8", "M"), ("midx", "i8", "C"), ("mark", "i8", "C"),
     ("ct32", "f4", "n C"), ("iht32", "f4", "n C"), ("pq", "f4", "GT C"), ("rho", "f4", "C"),
-    ("rtmp", "f4", "C"), ("flags", "u1", "C8"),
+    ("rtmp", "f4", "C"), ("flags", "u1", "C8"), ("reusex", "f8", "n"), ("reuse", "i8", "R"),
 )
 BUFFERS = {"f8": np.float64, "i8": np.int64, "f4": np.float32, "u1": np.uint8}
 
@@ -132,7 +136,8 @@ def allocate(capacity: int, n: int, d: int, k: int, history: int
     """
     dims = {"C": capacity, "n": n, "d": d, "k": k, "K": history, "na": n * (n - 1) // 2,
             "nt": n * (n + 1) // 2, "M": N_META, "W": n + d + k,
-            "C8": 8 * ((capacity + 7) // 8), "GT": window_count(n) * _tri(min(4, n))}
+            "C8": 8 * ((capacity + 7) // 8), "GT": window_count(n) * _tri(min(4, n)),
+            "R": 1}
     sizes = dict.fromkeys(BUFFERS, 0)
     offsets = []
     for _, buf, spec in FIELDS:
@@ -146,6 +151,7 @@ def allocate(capacity: int, n: int, d: int, k: int, history: int
         views.append(bufs[buf][off:off + size].reshape(shp))
     pop = Population(*views)
     pop.radii[:] = 1.0
+    pop.reuse[0] = -1
     layout = np.array([capacity, n, d, k, history, *offsets], dtype=np.int64)
     return pop, (bufs["f8"], bufs["i8"], bufs["f4"], bufs["u1"]), layout
 
@@ -194,6 +200,8 @@ def unpack(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: np.ndarray,
         f4[o[29]:o[29] + C],
         f4[o[30]:o[30] + C],
         u1[o[31]:o[31] + C8],
+        f8[o[32]:o[32] + n],
+        i8[o[33]:o[33] + 1],
     )
 
 
@@ -287,6 +295,7 @@ def new_slot(pop: Population) -> int:
     j = pop.meta[SIZE]
     if j >= pop.center.shape[0]:
         raise RuntimeError("XCSF population capacity exceeded")
+    pop.reuse[0] = -1  # a recorded match set no longer describes the population
     pop.meta[SIZE] = j + 1
     return j
 
@@ -295,6 +304,7 @@ def new_slot(pop: Population) -> int:
 def remove_slot(pop: Population, j: int) -> None:
     """Remove slot ``j``: the last live slot moves into it. NUMSUM is left to the caller."""
     last = pop.meta[SIZE] - 1
+    pop.reuse[0] = -1  # a recorded match set no longer describes the population
     if j != last:
         copy_slot(pop, last, j)
     pop.meta[SIZE] = last

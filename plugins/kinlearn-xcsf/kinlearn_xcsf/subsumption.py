@@ -6,7 +6,7 @@ import numpy as np
 from numba import njit
 
 from kinlearn_xcsf import params as P
-from kinlearn_xcsf.fields import contains, contains_axes, log_volume
+from kinlearn_xcsf.fields import contains, contains_axes
 from kinlearn_xcsf.population import Population
 
 
@@ -38,15 +38,18 @@ def find_subsumer(pop: Population, child: int, p1: int, p2: int, midx: np.ndarra
     if prm[P.SUBSUME_IN_M] <= 0:
         return -1
     # candidates at least as large as the child, tried from the most general down
-    v_child = log_volume(pop, child)
+    logvol, exp, err = pop.logvol, pop.exp, pop.err
+    theta_sub, eps0 = prm[P.THETA_SUB], prm[P.EPS0]
+    v_child = logvol[child]
     cand = np.empty(nm, np.int64)
     vol = np.empty(nm)
     m = 0
     for q in range(nm):
         j = midx[q]
-        if j == p1 or j == p2 or not could_subsume(pop, j, prm):
+        # could_subsume and log_volume on the arrays (no per-RF call with the population)
+        if j == p1 or j == p2 or not (exp[j] > theta_sub and err[j] < eps0):
             continue
-        v = log_volume(pop, j)
+        v = logvol[j]
         if v >= v_child:
             cand[m] = j
             vol[m] = v

@@ -13,7 +13,14 @@ from numba import njit
 from kinlearn_xcsf.condensation import greedy_compaction, start_condensation
 from kinlearn_xcsf.covering import cover
 from kinlearn_xcsf.deletion import delete_excess
-from kinlearn_xcsf.fields import box_ratios, match, nearest_from_ratios, refresh_shape
+from kinlearn_xcsf.fields import (
+    box_ratios,
+    match,
+    nearest_from_ratios,
+    record_match,
+    recorded_match,
+    refresh_shape,
+)
 from kinlearn_xcsf.fitness import update_fitness, update_match_set
 from kinlearn_xcsf.ga import ga_due, run_ga
 from kinlearn_xcsf.population import SIZE, Population, T, unpack
@@ -36,6 +43,7 @@ def learn_step(pop: Population, x: np.ndarray, u: np.ndarray, y: np.ndarray,
         cover(pop, x, y, t, prm, rng)
         delete_excess(pop, prm, rng)
         nm = match(pop, x, midx)
+    record_match(pop, x, nm)  # a query at x reuses it unless the GA changes the population
     _set_prediction(pop, midx, nm, u, pred)
     update_match_set(pop, midx, nm, x, u, y, prm)
     update_fitness(pop, midx, nm, prm)
@@ -121,7 +129,10 @@ def mixed_model(pop: Population, x: np.ndarray, min_exp: int, closest: bool,
     if pop.meta[SIZE] == 0:
         return 0
     midx = pop.midx
-    nm = match(pop, x, midx)
+    nm = recorded_match(pop, x)
+    if nm < 0:
+        nm = match(pop, x, midx)
+        record_match(pop, x, nm)
     wsum = _accumulate(pop, midx, nm, min_exp, out)
     if wsum > 0.0:
         _scale(out, 1.0 / wsum)
@@ -209,6 +220,7 @@ def refresh_all_packed(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: np.nd
                        lay: np.ndarray) -> None:
     """Recompute the derived shape arrays of every live RF."""
     pop = unpack(f8, i8, f4, u1, lay)
+    pop.reuse[0] = -1
     for j in range(pop.meta[SIZE]):
         refresh_shape(pop, j)
 
