@@ -12,6 +12,8 @@ from kinlearn_xcsf.rng import seed_state
 from kinlearn_xcsf.system import (
     compact_packed,
     condense_packed,
+    jacobian_joints_packed,
+    learn_joints_packed,
     learn_packed,
     mixed_model_packed,
     predict_many_packed,
@@ -66,15 +68,30 @@ class XcsfCore:
         ``last_prediction`` then holds the system prediction for this sample made from
         this iteration's match set before the update.
         """
-        t_next = int(self.pop.meta[T]) + 1
-        p = self.params
-        if p.condense_after and t_next >= p.condense_after and not self.condensing:
-            self.condense()
+        self._schedule_before()
         nm = int(learn_packed(*self.bufs, self.layout, x, u, y, self.prm, self.rng,
                               self.last_prediction))
-        if p.compact_at and t_next == p.compact_at:
-            self.compact()
+        self._schedule_after()
         return nm
+
+    def learn_joints(self, q: FloatArray, lo: FloatArray, scale: FloatArray, u: FloatArray,
+                     y: FloatArray) -> int:
+        """:meth:`learn` at x = (q - lo) * scale, normalized inside the compiled call."""
+        self._schedule_before()
+        nm = learn_joints_packed(*self.bufs, self.layout, q, lo, scale, u, y, self.prm,
+                                 self.rng, self.last_prediction)
+        self._schedule_after()
+        return nm
+
+    def _schedule_before(self) -> None:
+        p = self.params
+        if p.condense_after and not self.condensing and self.pop.meta[T] + 1 >= p.condense_after:
+            self.condense()
+
+    def _schedule_after(self) -> None:
+        p = self.params
+        if p.compact_at and self.pop.meta[T] == p.compact_at:
+            self.compact()
 
     def condense(self) -> None:
         """Start condensation now (crossover and mutation off from here on)."""
@@ -89,6 +106,14 @@ class XcsfCore:
         """Fitness-weighted mean coefficients (d, k) at normalized x (a new array)."""
         out = np.empty((self.d, self.k))
         mixed_model_packed(*self.bufs, self.layout, x, min_exp, self.params.closest_match, out)
+        return out
+
+    def jacobian_joints(self, q: FloatArray, lo: FloatArray, scale: FloatArray,
+                        min_exp: int) -> FloatArray:
+        """The transposed mixed model (k, d) at x = (q - lo) * scale (a new array)."""
+        out = np.empty((self.k, self.d))
+        jacobian_joints_packed(*self.bufs, self.layout, q, lo, scale, min_exp,
+                               self.params.closest_match, self._work, out)
         return out
 
     def predict(self, x: FloatArray, u: FloatArray, min_exp: int = 0) -> FloatArray:

@@ -67,6 +67,27 @@ def angles_from_rotation(V: np.ndarray, out: np.ndarray) -> None:
 
 
 @njit(cache=True)
+def _well_conditioned(S: np.ndarray, Si: np.ndarray) -> bool:
+    """np.linalg.cond(S) < 1e7 for a finite computed inverse Si of S, mostly without the SVD.
+
+    |S|_F |S^-1|_F bounds the 2-norm condition number from above. When the bound from the
+    computed inverse is below 1e6, the SVD's ratio is below 1e7 for certain: the relative
+    errors of the computed inverse and singular values are of order cond * 1e-16 <= 1e-9
+    here, far inside the factor 10. Otherwise the SVD decides, as before.
+    """
+    g = S.shape[0]
+    fs = 0.0
+    fi = 0.0
+    for u in range(g):
+        for v in range(g):
+            fs += S[u, v] * S[u, v]
+            fi += Si[u, v] * Si[u, v]
+    if fs * fi < 1e12:
+        return True
+    return np.linalg.cond(S) < 1e7
+
+
+@njit(cache=True)
 def refresh_shape(pop: Population, j: int) -> None:
     """Recompute rot, tri, trit, centert, logvol, ct32, iht32 of slot ``j`` (from its genotype)."""
     n = pop.center.shape[1]
@@ -121,7 +142,7 @@ def refresh_shape(pop: Population, j: int) -> None:
         Si = np.linalg.inv(S)
         ok = np.isfinite(Si).all()
         # a nearly singular projection: use the weaker mean of the box conditions instead
-        ok = ok and np.linalg.cond(S) < 1e7
+        ok = ok and _well_conditioned(S, Si)
         for u in range(g):
             for v in range(u, g):
                 if ok:
@@ -237,8 +258,13 @@ def box_ratios(pop: Population, x: np.ndarray) -> None:
 
 @njit(cache=True)
 def _window4(pop: Population, x: np.ndarray, s0: int, p0: int, size: int, lim: np.float32,
-             tol: np.float32) -> None:
-    """Clear the flags of RFs whose projection on coordinates s0..s0+3 misses x (SIMD)."""
+             tol: np.float32, first: bool) -> None:
+    """Clear the flags of RFs whose projection on coordinates s0..s0+3 misses x (SIMD).
+
+    The first window sets the flags of all live RFs. A later one only runs on the 8-byte
+    words of flags that hold a candidate: a flag already 0 stays 0 whatever the test
+    gives, so skipping those words leaves every flag as the full pass would.
+    """
     ct, pq, flags = pop.ct32, pop.pq, pop.flags
     z0, z1 = np.float32(x[s0]), np.float32(x[s0 + 1])
     z2, z3 = np.float32(x[s0 + 2]), np.float32(x[s0 + 3])
@@ -246,22 +272,43 @@ def _window4(pop: Population, x: np.ndarray, s0: int, p0: int, size: int, lim: n
     a00, a01, a02, a03 = pq[p0], pq[p0 + 1], pq[p0 + 2], pq[p0 + 3]
     a11, a12, a13 = pq[p0 + 4], pq[p0 + 5], pq[p0 + 6]
     a22, a23, a33 = pq[p0 + 7], pq[p0 + 8], pq[p0 + 9]
-    for j in range(size):
-        d0 = z0 - k0[j]
-        d1 = z1 - k1[j]
-        d2 = z2 - k2[j]
-        d3 = z3 - k3[j]
-        t01 = a01[j] * d0 * d1
-        t02 = a02[j] * d0 * d2
-        t03 = a03[j] * d0 * d3
-        t12 = a12[j] * d1 * d2
-        t13 = a13[j] * d1 * d3
-        t23 = a23[j] * d2 * d3
-        diag = a00[j] * d0 * d0 + a11[j] * d1 * d1 + a22[j] * d2 * d2 + a33[j] * d3 * d3
-        off = t01 + t02 + t03 + t12 + t13 + t23
-        mag = diag + abs(t01) + abs(t02) + abs(t03) + abs(t12) + abs(t13) + abs(t23)
-        # float32 with a margin proportional to the terms' magnitude: a superset
-        flags[j] &= np.uint8(diag + off <= lim + tol * mag)
+    if first:
+        for j in range(size):
+            d0 = z0 - k0[j]
+            d1 = z1 - k1[j]
+            d2 = z2 - k2[j]
+            d3 = z3 - k3[j]
+            t01 = a01[j] * d0 * d1
+            t02 = a02[j] * d0 * d2
+            t03 = a03[j] * d0 * d3
+            t12 = a12[j] * d1 * d2
+            t13 = a13[j] * d1 * d3
+            t23 = a23[j] * d2 * d3
+            diag = a00[j] * d0 * d0 + a11[j] * d1 * d1 + a22[j] * d2 * d2 + a33[j] * d3 * d3
+            off = t01 + t02 + t03 + t12 + t13 + t23
+            mag = diag + abs(t01) + abs(t02) + abs(t03) + abs(t12) + abs(t13) + abs(t23)
+            # float32 with a margin proportional to the terms' magnitude: a superset
+            flags[j] = np.uint8(diag + off <= lim + tol * mag)
+        return
+    words = flags.view(np.uint64)
+    for w in range((size + 7) // 8):
+        if words[w] == 0:
+            continue
+        for j in range(8 * w, min(8 * w + 8, size)):
+            d0 = z0 - k0[j]
+            d1 = z1 - k1[j]
+            d2 = z2 - k2[j]
+            d3 = z3 - k3[j]
+            t01 = a01[j] * d0 * d1
+            t02 = a02[j] * d0 * d2
+            t03 = a03[j] * d0 * d3
+            t12 = a12[j] * d1 * d2
+            t13 = a13[j] * d1 * d3
+            t23 = a23[j] * d2 * d3
+            diag = a00[j] * d0 * d0 + a11[j] * d1 * d1 + a22[j] * d2 * d2 + a33[j] * d3 * d3
+            off = t01 + t02 + t03 + t12 + t13 + t23
+            mag = diag + abs(t01) + abs(t02) + abs(t03) + abs(t12) + abs(t13) + abs(t23)
+            flags[j] &= np.uint8(diag + off <= lim + tol * mag)
 
 
 @njit(cache=True)
@@ -278,15 +325,16 @@ def match(pop: Population, x: np.ndarray, out: np.ndarray) -> int:
         g = min(4, n)
         tol = np.float32(1e-5)
         lim = np.float32(1.0) + tol
-        for j in range(size):
-            flags[j] = 1
+        if g < 4:
+            for j in range(size):
+                flags[j] = 1
         for j in range(size, flags.shape[0]):
             flags[j] = 0
         for w in range(window_count(n)):
             s0 = window_start(w, n)
             p0 = w * (g * (g + 1) // 2)
             if g == 4:
-                _window4(pop, x, s0, p0, size, lim, tol)
+                _window4(pop, x, s0, p0, size, lim, tol, w == 0)
                 continue
             for j in range(size):  # n < 4: small problems, a plain loop
                 q = np.float32(0.0)

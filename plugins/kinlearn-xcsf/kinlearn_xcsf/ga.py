@@ -17,7 +17,7 @@ from numba import njit
 
 from kinlearn_xcsf import params as P
 from kinlearn_xcsf.deletion import delete_excess
-from kinlearn_xcsf.fields import refresh_shape
+from kinlearn_xcsf.fields import refresh_shape, rotation_from_angles
 from kinlearn_xcsf.guided import guided_mutate
 from kinlearn_xcsf.history import keep_inside
 from kinlearn_xcsf.models import reset_gain_at, shift_intercept
@@ -79,8 +79,11 @@ def run_ga(pop: Population, midx: np.ndarray, nm: int, t: int, prm: np.ndarray,
             if crossover(pop, a, b, prm, rng):
                 changed_a = True
                 changed_b = True
-                refresh_shape(pop, a)
-                refresh_shape(pop, b)
+                # mutation reads the rotation V only; the other derived arrays are
+                # recomputed below (changed) before anything reads them
+                n = pop.center.shape[1]
+                rotation_from_angles(pop.angles[a], n, pop.rot[a])
+                rotation_from_angles(pop.angles[b], n, pop.rot[b])
         p_guided = prm[P.P_GUIDED]
         for child, parent in ((a, p1), (b, p2)):
             done = False

@@ -32,8 +32,7 @@ class XcsfJacobian:
 
     def learn(self, sample: Sample) -> None:
         """One XCSF iteration on (normalized q, dq, dx)."""
-        self.core.learn(self._normalize(sample.q), np.ascontiguousarray(sample.dq),
-                        np.ascontiguousarray(sample.dx))
+        self.core.learn_joints(sample.q, self._lo, self._scale, sample.dq, sample.dx)
 
     def learn_many(self, samples: Sequence[Sample]) -> None:
         """Learn the samples in order."""
@@ -42,8 +41,8 @@ class XcsfJacobian:
 
     def jacobian(self, q: FloatArray) -> FloatArray:
         """Predicted J(q), shape (n_task, n_joints)."""
-        beta = self.core.mixed_model(self._normalize(q), self._min_exp)
-        return np.ascontiguousarray(beta.T)
+        q = np.asarray(q, dtype=np.float64)
+        return self.core.jacobian_joints(q, self._lo, self._scale, self._min_exp)
 
     @property
     def n_rfs(self) -> int:

@@ -192,6 +192,40 @@ def learn_packed(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: np.ndarray,
 
 
 @njit(cache=True)
+def _normalized(q: np.ndarray, lo: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """(q - lo) * scale elementwise: the same two roundings as the NumPy expression."""
+    x = np.empty(q.shape[0])
+    for i in range(q.shape[0]):
+        x[i] = (q[i] - lo[i]) * scale[i]
+    return x
+
+
+@njit(cache=True)
+def learn_joints_packed(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: np.ndarray,
+                        lay: np.ndarray, q: np.ndarray, lo: np.ndarray, scale: np.ndarray,
+                        u: np.ndarray, y: np.ndarray, prm: np.ndarray, rng: np.ndarray,
+                        pred: np.ndarray) -> int:
+    """:func:`learn_step` on the packed population at the normalized input (q - lo) * scale."""
+    return learn_step(unpack(f8, i8, f4, u1, lay), _normalized(q, lo, scale), u, y, prm, rng,
+                      pred)
+
+
+@njit(cache=True)
+def jacobian_joints_packed(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: np.ndarray,
+                           lay: np.ndarray, q: np.ndarray, lo: np.ndarray, scale: np.ndarray,
+                           min_exp: int, closest: bool, work: np.ndarray,
+                           out: np.ndarray) -> int:
+    """Out (k, d) = the transpose of :func:`mixed_model` at (q - lo) * scale; ``work`` (d, k)."""
+    used = mixed_model(unpack(f8, i8, f4, u1, lay), _normalized(q, lo, scale), min_exp,
+                       closest, work)
+    d, k = work.shape
+    for o in range(k):
+        for a in range(d):
+            out[o, a] = work[a, o]
+    return used
+
+
+@njit(cache=True)
 def mixed_model_packed(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: np.ndarray,
                        lay: np.ndarray, x: np.ndarray, min_exp: int, closest: bool,
                        out: np.ndarray) -> int:
