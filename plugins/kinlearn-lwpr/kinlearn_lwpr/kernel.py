@@ -167,31 +167,6 @@ def cached_set(kern: np.ndarray, metric: np.ndarray, d: int, diag_only: bool, z:
 
 
 @helper
-def rf_distance(kern: np.ndarray, metric: np.ndarray, d: int, k: int, diag_only: bool,
-                z: np.ndarray, limit: float) -> float:
-    """The squared distance of z to RF (d, k), computed as :func:`active_set` does.
-
-    The same operations in the same order, so the value is bit for bit the one a
-    scan gives; with a full metric the sum stops once above ``limit`` (as in the scan).
-    """
-    n = z.shape[0]
-    q = 0.0
-    if diag_only:
-        for i in range(n):
-            a = z[i] - kern[d, K_CENTER, i, k]
-            q += kern[d, K_DDIAG, i, k] * a * a
-        return q
-    for i in range(n):
-        a = 0.0
-        for j in range(i, n):
-            a += metric[d, k, M_CHOL, tri(n, i, j)] * (z[j] - kern[d, K_CENTER, j, k])
-        q += a * a
-        if q > limit:
-            break
-    return q
-
-
-@helper
 def query_set(kern: np.ndarray, metric: np.ndarray, d: int, count: int, diag_only: bool,
               z: np.ndarray, limit: float, cand: np.ndarray, n_cand: np.ndarray,
               cand_z: np.ndarray, idx: np.ndarray, dist: np.ndarray) -> int:

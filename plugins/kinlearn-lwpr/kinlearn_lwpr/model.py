@@ -101,7 +101,6 @@ class LwprModel:
         self._update_post = w.update_args()
         self._query_pre = (*st.kernel_args(), self.cfg)
         self._query_post = w.query_args()
-        self._jacobian_post = w.jacobian_args()
 
     @property
     def rfs_per_output(self) -> list[int]:
@@ -153,7 +152,7 @@ class LwprModel:
 
     def jacobian(self, z: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Zeroth order: (prediction (n_out,), d prediction / dz (n_out, n)) (views, reused)."""
-        jacobian(*self._query_pre, z, self._y, self._J, *self._jacobian_post)
+        jacobian(*self._query_pre, z, self._y, self._J, *self._query_post)
         return self._y, self._J
 
     def slopes(self, z: FloatArray) -> FloatArray:

@@ -55,108 +55,6 @@ def cutoff_limit(cfg: np.ndarray) -> float:
     return distance_limit(int(cfg[C_KERNEL]), cut)
 
 
-@helper
-def jacobian_term(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.ndarray,
-                  scal: np.ndarray, d: int, k: int, z: np.ndarray, dist: float, kind: int,
-                  cut: float, diag_only: bool, dx: np.ndarray, ddx: np.ndarray,
-                  sum_dw: np.ndarray, acc: np.ndarray) -> tuple[float, float]:
-    """Add RF (d, k)'s terms of the Jacobian at z to sum_dw and acc.
-
-    Args:
-        kern: the storage.
-        metric: the storage.
-        proj: the storage.
-        rfvec: the storage.
-        scal: the storage.
-        d: the RF.
-        k: the RF.
-        z: the query input, (n,).
-        dist: its squared distance to the RF.
-        kind: kernel (``C_KERNEL``).
-        cut: prediction cutoff (``C_CUTOFF``).
-        diag_only: D is diagonal.
-        dx: scratch (n,).
-        ddx: scratch (n,).
-        sum_dw: accumulated sum of dw/dz, (n,).
-        acc: accumulated sum of yhat_k dw/dz + w b_k, (n,).
-
-    Returns:
-        (w, yhat_k), or (0, 0) if the RF does not take part (below the cutoff or not trustworthy).
-    """
-    n = z.shape[0]
-    w, dwdq, _ = activation(kind, dist)
-    if w <= cut or scal[d, k, TRUST] == 0.0:
-        return 0.0, 0.0
-    offset(kern, d, k, z, dx)
-    ensure_slope(proj, rfvec, scal, d, k, n)
-    yk = scal[d, k, BETA0]
-    for i in range(n):
-        yk += rfvec[d, k, SLOPE, i] * (z[i] - rfvec[d, k, MEAN_X, i])
-    if diag_only:
-        for i in range(n):
-            ddx[i] = kern[d, K_DDIAG, i, k] * dx[i]
-    else:
-        for i in range(n):
-            a = 0.0
-            for j in range(n):
-                a += metric[d, k, D_METRIC, sym(n, i, j)] * dx[j]
-            ddx[i] = a
-    g = 2.0 * dwdq
-    for i in range(n):
-        dw = g * ddx[i]
-        sum_dw[i] += dw
-        acc[i] += yk * dw + w * rfvec[d, k, SLOPE, i]
-    return w, yk
-
-
-@helper
-def jacobian_finish(d: int, sum_w: float, sum_wy: float, sum_dw: np.ndarray, acc: np.ndarray,
-                    y_out: np.ndarray, J_out: np.ndarray) -> None:
-    """Output d's prediction and Jacobian from the sums of :func:`jacobian_term`."""
-    n = acc.shape[0]
-    if sum_w > 0.0:
-        yp = sum_wy / sum_w
-        y_out[d] = yp
-        for i in range(n):
-            J_out[d, i] = (acc[i] - yp * sum_dw[i]) / sum_w
-    else:
-        y_out[d] = 0.0
-        for i in range(n):
-            J_out[d, i] = 0.0
-
-
-@helper
-def at_update_input(z: np.ndarray, limit: float, cand_z: np.ndarray) -> bool:
-    """Whether z is the last update's input and that update scanned at least to ``limit``."""
-    n = z.shape[0]
-    if limit > cand_z[n]:
-        return False
-    for i in range(n):
-        if z[i] != cand_z[i]:
-            return False
-    return True
-
-
-@helper
-def stored_jacobian(z: np.ndarray, limit: float, d: int, n_cand: np.ndarray,
-                    cand_z: np.ndarray, jac_y: np.ndarray, jac_J: np.ndarray,
-                    jac_ok: np.ndarray, y_out: np.ndarray, J_out: np.ndarray) -> bool:
-    """Copy output d's Jacobian stored by the last update if z is that update's input.
-
-    The update computes it with :func:`jacobian_term` for each RF right after the
-    RF's update, over the same RFs in the same order as the query would (the
-    update's scanned set, see :func:`kinlearn_lwpr.kernel.query_set`), so the copy
-    is bit for bit the query's result. Returns False (nothing copied) otherwise.
-    """
-    n = z.shape[0]
-    if jac_ok[d] == 0 or n_cand[d] < 0 or not at_update_input(z, limit, cand_z):
-        return False
-    y_out[d] = jac_y[d]
-    for i in range(n):
-        J_out[d, i] = jac_J[d, i]
-    return True
-
-
 @entry
 def predict(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.ndarray,
             scal: np.ndarray, count: np.ndarray, cfg: np.ndarray, z: np.ndarray,
@@ -248,13 +146,8 @@ def jacobian(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.n
              scal: np.ndarray, count: np.ndarray, cfg: np.ndarray, z: np.ndarray,
              y_out: np.ndarray, J_out: np.ndarray, wv: np.ndarray, idx: np.ndarray,
              dist: np.ndarray, cand: np.ndarray, n_cand: np.ndarray,
-             cand_z: np.ndarray, jac_y: np.ndarray, jac_J: np.ndarray,
-             jac_ok: np.ndarray) -> None:
+             cand_z: np.ndarray) -> None:
     """Zeroth order: prediction y(z) and its full derivative dy/dz, weights included.
-
-    At the input of the last update the result that update stored (computed
-    with the same arithmetic, RF by RF, right after each RF's update) is
-    copied instead (see :func:`stored_jacobian`).
 
     Args:
         kern: the storage.
@@ -273,10 +166,6 @@ def jacobian(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.n
         cand: workspace arrays (see :func:`kinlearn_lwpr.kernel.query_set`).
         n_cand: workspace arrays (see :func:`kinlearn_lwpr.kernel.query_set`).
         cand_z: workspace arrays (see :func:`kinlearn_lwpr.kernel.query_set`).
-        jac_y: the last update's stored result (see :func:`stored_jacobian`).
-        jac_J: the last update's stored result (see :func:`stored_jacobian`).
-        jac_ok: the last update's stored result (see :func:`stored_jacobian`); entry n_out
-            is set to whether z is the last update's input (:func:`at_update_input`).
     """
     n = z.shape[0]
     kind = int(cfg[C_KERNEL])
@@ -287,11 +176,7 @@ def jacobian(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.n
     ddx = wv[WV_DDX]
     sum_dw = wv[WV_SUM_DW]
     acc = wv[WV_ACC]
-    n_out = y_out.shape[0]
-    jac_ok[n_out] = 1 if at_update_input(z, limit, cand_z) else 0
-    for d in range(n_out):
-        if stored_jacobian(z, limit, d, n_cand, cand_z, jac_y, jac_J, jac_ok, y_out, J_out):
-            continue
+    for d in range(y_out.shape[0]):
         sum_w = 0.0
         sum_wy = 0.0
         for i in range(n):
@@ -303,12 +188,39 @@ def jacobian(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.n
             prefetch_query(rfvec, scal, d, idx[c])
         for c in range(n_act):
             k = idx[c]
-            w, yk = jacobian_term(kern, metric, proj, rfvec, scal, d, k, z, dist[c], kind, cut,
-                                  diag_only, dx, ddx, sum_dw, acc)
-            if w > 0.0:
-                sum_wy += w * yk
-                sum_w += w
-        jacobian_finish(d, sum_w, sum_wy, sum_dw, acc, y_out, J_out)
+            w, dwdq, _ = activation(kind, dist[c])
+            if w <= cut or scal[d, k, TRUST] == 0.0:
+                continue
+            offset(kern, d, k, z, dx)
+            ensure_slope(proj, rfvec, scal, d, k, n)
+            yk = scal[d, k, BETA0]
+            for i in range(n):
+                yk += rfvec[d, k, SLOPE, i] * (z[i] - rfvec[d, k, MEAN_X, i])
+            if diag_only:
+                for i in range(n):
+                    ddx[i] = kern[d, K_DDIAG, i, k] * dx[i]
+            else:
+                for i in range(n):
+                    a = 0.0
+                    for j in range(n):
+                        a += metric[d, k, D_METRIC, sym(n, i, j)] * dx[j]
+                    ddx[i] = a
+            g = 2.0 * dwdq
+            for i in range(n):
+                dw = g * ddx[i]
+                sum_dw[i] += dw
+                acc[i] += yk * dw + w * rfvec[d, k, SLOPE, i]
+            sum_wy += w * yk
+            sum_w += w
+        if sum_w > 0.0:
+            yp = sum_wy / sum_w
+            y_out[d] = yp
+            for i in range(n):
+                J_out[d, i] = (acc[i] - yp * sum_dw[i]) / sum_w
+        else:
+            y_out[d] = 0.0
+            for i in range(n):
+                J_out[d, i] = 0.0
 
 
 @entry

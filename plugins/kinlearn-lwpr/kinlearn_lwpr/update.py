@@ -13,11 +13,10 @@ import numpy as np
 
 from kinlearn_lwpr.compiled import entry
 from kinlearn_lwpr.distance_metric import update_distance_metric
-from kinlearn_lwpr.kernel import activation, active_set, distance_limit, offset, rf_distance
+from kinlearn_lwpr.kernel import activation, active_set, distance_limit, offset
 from kinlearn_lwpr.layout import (
     BETA0,
     C_CENTERED,
-    C_CUTOFF,
     C_DIAG_ONLY,
     C_FINAL_LAMBDA,
     C_KERNEL,
@@ -39,19 +38,15 @@ from kinlearn_lwpr.layout import (
     WT_DDWDMDM,
     WT_DJ2DM,
     WT_DWDM,
-    WV_ACC,
-    WV_DDX,
     WV_DERIV_OK,
     WV_DX,
     WV_E_CV,
     WV_PS,
     WV_S,
-    WV_SUM_DW,
     WV_TMP,
     WV_XMZ,
     WV_YTARGET,
 )
-from kinlearn_lwpr.prediction import cutoff_limit, jacobian_finish, jacobian_term
 from kinlearn_lwpr.prefetch import prefetch_rf
 from kinlearn_lwpr.projection import ensure_slope
 from kinlearn_lwpr.statistics import update_means, update_regression
@@ -65,8 +60,7 @@ def update_sample(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec:
                   z: np.ndarray, u: np.ndarray, y: np.ndarray, out: np.ndarray,
                   wv: np.ndarray, wm: np.ndarray, wt: np.ndarray, idx: np.ndarray,
                   dist: np.ndarray, cand: np.ndarray, n_cand: np.ndarray,
-                  cand_z: np.ndarray, jac_y: np.ndarray, jac_J: np.ndarray,
-                  jac_ok: np.ndarray) -> int:
+                  cand_z: np.ndarray) -> int:
     """Learn one normalized sample.
 
     Args:
@@ -101,13 +95,6 @@ def update_sample(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec:
             as candidates of a query at z.
         cand_z: the :class:`kinlearn_lwpr.workspace.Workspace` arrays; the scanned RFs are recorded
             as candidates of a query at z.
-        jac_y: receives the prediction at z after the update (centered models only).
-        jac_J: receives the Jacobian at z after the update: each RF's terms are added right
-            after its update, in the order of the query (see
-            :func:`kinlearn_lwpr.prediction.stored_jacobian`).
-        jac_ok: (n_out + 1,) entry d set to 1 where jac_y, jac_J are valid (0 after a
-            pruning, for an uncentered model, or while entry n_out is 0: the last Jacobian
-            query was not at the last update's input, so this one is not computed).
 
     Returns:
         The largest RF count over the outputs afterwards.
@@ -146,13 +133,6 @@ def update_sample(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec:
     dJ2dM = wt[WT_DJ2DM]
     ddwdMdM = wt[WT_DDWDMDM]
     ddJ2dMdM = wt[WT_DDJ2DMDM]
-    # the Jacobian at z after the update (what a query at z would compute)
-    fused = centered and jac_ok[n_out] != 0
-    cut = cfg[C_CUTOFF]
-    q_limit = cutoff_limit(cfg)
-    ddx = wv[WV_DDX]
-    sum_dw = wv[WV_SUM_DW]
-    acc = wv[WV_ACC]
 
     for i in range(n):
         cand_z[i] = z[i]
@@ -166,11 +146,6 @@ def update_sample(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec:
         i_sec = -1
         yp = 0.0
         sum_w = 0.0
-        jw_sum = 0.0
-        jwy_sum = 0.0
-        for i in range(n):
-            sum_dw[i] = 0.0
-            acc[i] = 0.0
         n_act = active_set(kern, metric, d, count[d], diag_only, z, limit, idx, dist)
         for a in range(n_act):
             cand[d, a] = idx[a]
@@ -188,12 +163,6 @@ def update_sample(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec:
                 else:
                     w_sec, i_sec = w, k
             if w <= W_UPDATE:
-                if fused and dist[a] <= q_limit:
-                    jw, jy = jacobian_term(kern, metric, proj, rfvec, scal, d, k, z, dist[a],
-                                           kind, cut, diag_only, dx, ddx, sum_dw, acc)
-                    if jw > 0.0:
-                        jwy_sum += jw * jy
-                        jw_sum += jw
                 continue
             offset(kern, d, k, z, dx)
             scal[d, k, W_LAST] = w
@@ -214,16 +183,6 @@ def update_sample(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec:
                 proj[d, k, j, LAMBDA] = tau * lam + final * (1.0 - tau)
             # the slope queries need, computed while the RF is in cache
             ensure_slope(proj, rfvec, scal, d, k, n)
-            if fused:
-                q = rf_distance(kern, metric, d, k, diag_only, z, q_limit)
-                if q <= q_limit:
-                    jw, jy = jacobian_term(kern, metric, proj, rfvec, scal, d, k, z, q, kind,
-                                           cut, diag_only, dx, ddx, sum_dw, acc)
-                    if jw > 0.0:
-                        jwy_sum += jw * jy
-                        jw_sum += jw
-        jacobian_finish(d, jw_sum, jwy_sum, sum_dw, acc, jac_y, jac_J)
-        jac_ok[d] = 1 if fused else 0
 
         out[d, 0] = yp / sum_w if sum_w > 0.0 else 0.0
         out[d, 1] = w_max
@@ -245,7 +204,6 @@ def update_sample(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec:
             remove_rf(kern, metric, proj, rfvec, scal, count, d, victim)
             n_pruned[d] += 1
             n_cand[d] = -1
-            jac_ok[d] = 0
         if count[d] > biggest:
             biggest = count[d]
     return biggest
@@ -258,20 +216,11 @@ def update_batch(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: 
                  Z: np.ndarray, U: np.ndarray, Y: np.ndarray, out: np.ndarray,
                  wv: np.ndarray, wm: np.ndarray, wt: np.ndarray, idx: np.ndarray,
                  dist: np.ndarray, cand: np.ndarray, n_cand: np.ndarray,
-                 cand_z: np.ndarray, jac_y: np.ndarray, jac_J: np.ndarray,
-                 jac_ok: np.ndarray) -> int:
-    """:func:`update_sample` for the rows of Z, U, Y in order (capacity for len(Z) more RFs).
-
-    Only the last row's update computes the Jacobian at its input (if queries want it).
-    """
+                 cand_z: np.ndarray) -> int:
+    """:func:`update_sample` for the rows of Z, U, Y in order (capacity for len(Z) more RFs)."""
     biggest = 0
-    n_out = Y.shape[1]
-    want = jac_ok[n_out]
-    jac_ok[n_out] = 0
     for t in range(Z.shape[0]):
-        if t == Z.shape[0] - 1:
-            jac_ok[n_out] = want
         biggest = update_sample(kern, metric, proj, rfvec, scal, count, n_pruned, stats, init,
                                 cfg, Z[t], U[t], Y[t], out, wv, wm, wt, idx, dist, cand,
-                                n_cand, cand_z, jac_y, jac_J, jac_ok)
+                                n_cand, cand_z)
     return biggest

@@ -20,11 +20,6 @@ class Workspace:
             a query at the same input, see :func:`kinlearn_lwpr.kernel.query_set`).
         n_cand: (n_out,) number of candidates, -1 when invalid.
         cand_z: (n + 1,) the last update's kernel input and its scan limit.
-        jac_y: (n_out,) the prediction at the last update's input after that update.
-        jac_J: (n_out, n) its derivative (see :func:`kinlearn_lwpr.prediction.jacobian`).
-        jac_ok: (n_out + 1,) entry d: 1 where jac_y[d], jac_J[d] are valid for the current
-            model, else 0; entry n_out: 1 while the Jacobian queries come at the updates'
-            inputs (then the updates compute it, see :func:`kinlearn_lwpr.update.update_sample`).
     """
 
     def __init__(self, n_in: int, n_out: int, capacity: int) -> None:
@@ -38,14 +33,10 @@ class Workspace:
         self.cand = np.zeros((n_out, capacity), dtype=np.int64)
         self.n_cand = np.full(n_out, -1, dtype=np.int64)
         self.cand_z = np.zeros(n_in + 1)
-        self.jac_y = np.zeros(n_out)
-        self.jac_J = np.zeros((n_out, n_in))
-        self.jac_ok = np.zeros(n_out + 1, dtype=np.int64)
 
     def invalidate(self) -> None:
         """Forget the last update's candidates (after the RFs changed outside an update)."""
         self.n_cand[:] = -1
-        self.jac_ok[: self.n_out] = 0
 
     def ensure(self, capacity: int) -> None:
         """Grow the active-set arrays to ``capacity`` slots."""
@@ -56,14 +47,10 @@ class Workspace:
             self.invalidate()
 
     def update_args(self) -> tuple[np.ndarray, ...]:
-        """(vec, mat, tri, idx, dist, cand, n_cand, cand_z, jac_y, jac_J, jac_ok) for updates."""
+        """(vec, mat, tri, idx, dist, cand, n_cand, cand_z) for the update kernels."""
         return (self.vec, self.mat, self.tri, self.idx, self.dist, self.cand, self.n_cand,
-                self.cand_z, self.jac_y, self.jac_J, self.jac_ok)
+                self.cand_z)
 
     def query_args(self) -> tuple[np.ndarray, ...]:
         """(vec, idx, dist, cand, n_cand, cand_z) for the query kernels."""
         return self.vec, self.idx, self.dist, self.cand, self.n_cand, self.cand_z
-
-    def jacobian_args(self) -> tuple[np.ndarray, ...]:
-        """:meth:`query_args` and (jac_y, jac_J, jac_ok) for the Jacobian query."""
-        return (*self.query_args(), self.jac_y, self.jac_J, self.jac_ok)

@@ -58,29 +58,6 @@ def test_jacobian_at_the_last_learned_point_matches_a_full_scan(planar2_samples)
         np.testing.assert_array_equal(cached, learner.jacobian(s.q))
 
 
-def test_the_update_stores_the_jacobian_only_while_queries_come_at_learned_points(
-        planar2_samples):
-    robot, samples = planar2_samples
-    learner = _trained(robot, samples[:2000], init_D=200.0)
-    work = learner.model.work
-    learner.learn(samples[2000])
-    learner.jacobian(samples[2000].q)          # a query at the learned point: store from now on
-    learner.learn(samples[2001])
-    assert work.jac_ok.tolist() == [1, 1, 1, 1]
-    stored = learner.jacobian(samples[2001].q)
-    work.invalidate()
-    np.testing.assert_array_equal(stored, learner.jacobian(samples[2001].q))
-    learner.jacobian(samples[5].q)             # a query elsewhere: the next update skips it
-    learner.learn(samples[2002])
-    assert work.jac_ok.tolist() == [0, 0, 0, 0]
-    learner.jacobian(samples[2002].q)
-    learner.learn_many(samples[2003:2010])     # a batch stores only its last sample's
-    assert work.jac_ok[:3].tolist() == [1, 1, 1]
-    stored = learner.jacobian(samples[2009].q)
-    work.invalidate()
-    np.testing.assert_array_equal(stored, learner.jacobian(samples[2009].q))
-
-
 def test_first_order_predicts_linear_velocities(planar2_samples):
     robot, samples = planar2_samples
     learner = _trained(robot, samples, init_D=200.0, mode="first")
