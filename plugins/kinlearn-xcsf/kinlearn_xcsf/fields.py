@@ -376,11 +376,15 @@ def match(pop: Population, x: np.ndarray, out: np.ndarray) -> int:
 
 
 @njit(cache=True)
-def record_match(pop: Population, x: np.ndarray, nm: int) -> None:
-    """Note that pop.midx[:nm] is the match set of x for the population as it is now."""
+def record_match(pop: Population, x: np.ndarray, nm: int, wide: int = -1) -> None:
+    """Note that pop.midx[:nm] is the match set of x for the population as it is now.
+
+    ``wide``: the WIDE hint a fresh match at x would write now (-1: it leaves WIDE as it is).
+    """
     for i in range(x.shape[0]):
         pop.reusex[i] = x[i]
     pop.reuse[0] = nm
+    pop.reuse[1] = wide
 
 
 @njit(cache=True)
@@ -391,6 +395,7 @@ def recorded_match(pop: Population, x: np.ndarray) -> int:
     (those reset pop.reuse), and equal inputs match the same RFs: match() is a function of
     x and the population, and its test and the WIDE hint it writes depend on x only
     through x - c (signed zeros give the same squares), for the same iteration count T.
+    On a hit the WIDE hint is set as the skipped match would have set it.
     """
     nm = pop.reuse[0]
     if nm < 0:
@@ -399,7 +404,54 @@ def recorded_match(pop: Population, x: np.ndarray) -> int:
     for i in range(x.shape[0]):
         if x[i] != r[i]:
             return -1
+    if pop.reuse[1] >= 0:
+        pop.meta[WIDE] = pop.reuse[1]
     return nm
+
+
+@njit(cache=True)
+def prefilter_one(pop: Population, x: np.ndarray, j: int) -> np.uint8:
+    """The prefilter flag match() computes for RF j at x (same float32 arithmetic, one RF)."""
+    ct, pq = pop.ct32, pop.pq
+    n = x.shape[0]
+    g = min(4, n)
+    tol = np.float32(1e-5)
+    lim = np.float32(1.0) + tol
+    flag = np.uint8(1)
+    for w in range(window_count(n)):
+        s0 = window_start(w, n)
+        p0 = w * (g * (g + 1) // 2)
+        if g == 4:
+            z0, z1 = np.float32(x[s0]), np.float32(x[s0 + 1])
+            z2, z3 = np.float32(x[s0 + 2]), np.float32(x[s0 + 3])
+            d0 = z0 - ct[s0, j]
+            d1 = z1 - ct[s0 + 1, j]
+            d2 = z2 - ct[s0 + 2, j]
+            d3 = z3 - ct[s0 + 3, j]
+            t01 = pq[p0 + 1, j] * d0 * d1
+            t02 = pq[p0 + 2, j] * d0 * d2
+            t03 = pq[p0 + 3, j] * d0 * d3
+            t12 = pq[p0 + 5, j] * d1 * d2
+            t13 = pq[p0 + 6, j] * d1 * d3
+            t23 = pq[p0 + 8, j] * d2 * d3
+            diag = (pq[p0, j] * d0 * d0 + pq[p0 + 4, j] * d1 * d1 + pq[p0 + 7, j] * d2 * d2
+                    + pq[p0 + 9, j] * d3 * d3)
+            off = t01 + t02 + t03 + t12 + t13 + t23
+            mag = diag + abs(t01) + abs(t02) + abs(t03) + abs(t12) + abs(t13) + abs(t23)
+            flag &= np.uint8(diag + off <= lim + tol * mag)
+            continue
+        q = np.float32(0.0)
+        mag = np.float32(0.0)
+        p = p0
+        for u in range(g):
+            du = np.float32(x[s0 + u]) - ct[s0 + u, j]
+            for v in range(u, g):
+                t = pq[p, j] * du * (np.float32(x[s0 + v]) - ct[s0 + v, j])
+                q += t
+                mag += abs(t)
+                p += 1
+        flag &= np.uint8(q <= lim + tol * mag)
+    return flag
 
 
 @njit(cache=True)

@@ -22,7 +22,14 @@ from kinlearn_xcsf.guided import guided_mutate
 from kinlearn_xcsf.history import keep_inside
 from kinlearn_xcsf.models import reset_gain_at, shift_intercept
 from kinlearn_xcsf.operators import crossover, mutate, select_tournament
-from kinlearn_xcsf.population import NUMSUM, Population, clone_slot, new_slot, remove_slot
+from kinlearn_xcsf.population import (
+    NUMSUM,
+    SIZE,
+    Population,
+    clone_slot,
+    new_slot,
+    remove_slot,
+)
 from kinlearn_xcsf.rng import uniform
 from kinlearn_xcsf.subsumption import find_subsumer
 
@@ -61,6 +68,19 @@ def _centered_intercept(prm: np.ndarray) -> int:
 def run_ga(pop: Population, midx: np.ndarray, nm: int, t: int, prm: np.ndarray,
            rng: np.ndarray) -> None:
     """One GA invocation in the match set ``midx[:nm]``."""
+    breed(pop, midx, nm, t, prm, rng)
+    delete_excess(pop, prm, rng)
+
+
+@njit(cache=True)
+def breed(pop: Population, midx: np.ndarray, nm: int, t: int, prm: np.ndarray,
+          rng: np.ndarray) -> int:
+    """:func:`run_ga` up to the deletion; returns the first slot of the inserted children.
+
+    The children that were neither identical copies nor subsumed occupy the slots from
+    the returned one to the end of the live prefix.
+    """
+    first = pop.meta[SIZE]
     for q in range(nm):
         pop.ts[midx[q]] = t
     p1 = select_tournament(pop, midx, nm, prm, rng)
@@ -120,4 +140,4 @@ def run_ga(pop: Population, midx: np.ndarray, nm: int, t: int, prm: np.ndarray,
                 pop.num[s] += 1
                 remove_slot(pop, child)
         pop.meta[NUMSUM] += 1
-    delete_excess(pop, prm, rng)
+    return first

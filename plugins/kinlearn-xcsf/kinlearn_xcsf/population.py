@@ -39,9 +39,12 @@ hist       (C, K, W)     ring buffer of the last K samples for guided mutation, 
 hcount     (C,)          samples in the ring buffer (<= K)
 hhead      (C,)          next write position of the ring buffer
 reusex     (n,)          the input of the match set that pop.midx holds (see reuse)
-reuse      (1,)          size of the match set of reusex in pop.midx[:reuse], -1 if midx
-                         holds none valid for the current population (any new, removed
-                         or reshaped slot sets -1)
+reuse      (2,)          [0]: size of the match set of reusex in pop.midx[:reuse[0]], -1 if
+                         midx holds none valid for the current population (any new,
+                         removed or reshaped slot sets -1); [1]: the WIDE hint a fresh
+                         match at reusex would write, -1 if it would leave WIDE unchanged
+inm        (C8,)         scratch: 1 marks the RFs of the current match set while the GA
+                         changes the population (moves with the slot, like flags)
 =========  ============  ==================================================================
 
 ``meta`` holds SIZE (live slots), T (learning iterations), NUMSUM (sum of numerosities)
@@ -83,6 +86,7 @@ FIELDS = (
     ("hhead", "i8", "C"), ("meta", "i8", "M"), ("midx", "i8", "C"), ("mark", "i8", "C"),
     ("ct32", "f4", "n C"), ("iht32", "f4", "n C"), ("pq", "f4", "GT C"), ("rho", "f4", "C"),
     ("rtmp", "f4", "C"), ("flags", "u1", "C8"), ("reusex", "f8", "n"), ("reuse", "i8", "R"),
+    ("inm", "u1", "C8"),
 )
 BUFFERS = {"f8": np.float64, "i8": np.int64, "f4": np.float32, "u1": np.uint8}
 
@@ -137,7 +141,7 @@ def allocate(capacity: int, n: int, d: int, k: int, history: int
     dims = {"C": capacity, "n": n, "d": d, "k": k, "K": history, "na": n * (n - 1) // 2,
             "nt": n * (n + 1) // 2, "M": N_META, "W": n + d + k,
             "C8": 8 * ((capacity + 7) // 8), "GT": window_count(n) * _tri(min(4, n)),
-            "R": 1}
+            "R": 2}
     sizes = dict.fromkeys(BUFFERS, 0)
     offsets = []
     for _, buf, spec in FIELDS:
@@ -151,7 +155,7 @@ def allocate(capacity: int, n: int, d: int, k: int, history: int
         views.append(bufs[buf][off:off + size].reshape(shp))
     pop = Population(*views)
     pop.radii[:] = 1.0
-    pop.reuse[0] = -1
+    pop.reuse[:] = -1
     layout = np.array([capacity, n, d, k, history, *offsets], dtype=np.int64)
     return pop, (bufs["f8"], bufs["i8"], bufs["f4"], bufs["u1"]), layout
 
@@ -201,7 +205,8 @@ def unpack(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: np.ndarray,
         f4[o[30]:o[30] + C],
         u1[o[31]:o[31] + C8],
         f8[o[32]:o[32] + n],
-        i8[o[33]:o[33] + 1],
+        i8[o[33]:o[33] + 2],
+        u1[o[34]:o[34] + C8],
     )
 
 
@@ -262,6 +267,8 @@ def copy_slot(pop: Population, src: int, dst: int) -> None:
     copy_block(pop.hist, src, dst, c)
     pop.hcount[dst] = c
     pop.hhead[dst] = pop.hhead[src]
+    pop.flags[dst] = pop.flags[src]  # scratch marks that follow the RF (see system.py)
+    pop.inm[dst] = pop.inm[src]
 
 
 @njit(cache=True)

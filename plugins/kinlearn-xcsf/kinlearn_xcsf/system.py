@@ -15,15 +15,17 @@ from kinlearn_xcsf.covering import cover
 from kinlearn_xcsf.deletion import delete_excess
 from kinlearn_xcsf.fields import (
     box_ratios,
+    inside_rows,
     match,
     nearest_from_ratios,
+    prefilter_one,
     record_match,
     recorded_match,
     refresh_shape,
 )
 from kinlearn_xcsf.fitness import update_fitness, update_match_set
-from kinlearn_xcsf.ga import ga_due, run_ga
-from kinlearn_xcsf.population import SIZE, Population, T, unpack
+from kinlearn_xcsf.ga import breed, ga_due
+from kinlearn_xcsf.population import SIZE, WIDE, Population, T, unpack
 
 
 @njit(cache=True)
@@ -48,8 +50,51 @@ def learn_step(pop: Population, x: np.ndarray, u: np.ndarray, y: np.ndarray,
     update_match_set(pop, midx, nm, x, u, y, prm)
     update_fitness(pop, midx, nm, prm)
     if ga_due(pop, midx, nm, t, prm):
-        run_ga(pop, midx, nm, t, prm, rng)
+        _ga_tracking_match(pop, x, nm, t, prm, rng)
     return nm
+
+
+@njit(cache=True)
+def _ga_tracking_match(pop: Population, x: np.ndarray, nm: int, t: int, prm: np.ndarray,
+                       rng: np.ndarray) -> None:
+    """run_ga, and the match set of x afterwards recorded without a new matching pass.
+
+    The GA reshapes no existing RF; it adds children and deletion removes RFs, moving the
+    last slot into the hole. The RFs of the match set are marked (pop.inm, which moves with
+    its slot), surviving children get the exact test (the arithmetic of match()), and the
+    marked live slots in slot order are then exactly what match(x) would return. The
+    prefilter flags of this iteration's match move the same way, children get theirs
+    from prefilter_one, so the WIDE hint a fresh match would write is known too.
+    """
+    midx, inm, flags = pop.midx, pop.inm, pop.flags
+    for q in range(nm):
+        inm[midx[q]] = 1
+    first = breed(pop, midx, nm, t, prm, rng)
+    tri, center = pop.tri, pop.center
+    for c in range(first, pop.meta[SIZE]):
+        inm[c] = np.uint8(1) if inside_rows(tri[c], center[c], x) else np.uint8(0)
+        flags[c] = prefilter_one(pop, x, c)
+    delete_excess(pop, prm, rng)
+    size = pop.meta[SIZE]
+    words = inm.view(np.uint64)
+    m = 0
+    for w in range(words.shape[0]):
+        if words[w] != 0:
+            for j in range(8 * w, 8 * w + 8):
+                if inm[j] != 0:
+                    if j < size:
+                        midx[m] = j
+                        m += 1
+                    inm[j] = 0
+    wide = -1
+    if pop.meta[WIDE] == 0 or (pop.meta[T] & 63) == 0:
+        # a fresh match runs the prefilter; this iteration's match did too, so every
+        # live slot's flag is that of x (flags are 0 or 1)
+        c = 0
+        for j in range(size):
+            c += flags[j]
+        wide = 1 if 4 * c > size else 0
+    record_match(pop, x, m, wide)
 
 
 @njit(cache=True)

@@ -1,6 +1,7 @@
 """A query at the input of the last update reuses its match set: pinned to the full match."""
 
 import numpy as np
+import pytest
 from kinlearn.learning import LearnerSpec, Sample, create
 from kinlearn_xcsf.population import WIDE
 
@@ -24,11 +25,12 @@ def _pair(n=5, m=2, **params):
 
 def _lockstep(a, b, samples, other):
     """a reuses the recorded match set, b is forced to match afresh every time."""
-    reused = wide = 0
+    reused = tracked = wide = 0
     for i, s in enumerate(samples):
         a.learn(s)
         b.learn(s)
         reused += int(a.impl.core.pop.reuse[0] >= 0)
+        tracked += int(a.impl.core.pop.reuse[1] >= 0)  # recorded through a GA
         b.impl.core.pop.reuse[0] = -1
         assert np.array_equal(a.jacobian(s.q), b.jacobian(s.q))
         b.impl.core.pop.reuse[0] = -1
@@ -37,15 +39,17 @@ def _lockstep(a, b, samples, other):
             b.impl.core.pop.reuse[0] = -1
             assert np.array_equal(a.jacobian(other[i]), b.jacobian(other[i]))
         wide += int(a.impl.core.pop.meta[WIDE])
-    return reused, wide
+    return reused, tracked, wide
 
 
-def test_reused_match_set_gives_the_same_model_and_state():
-    a, b = _pair()
-    samples = list(_stream(2500, 5, 2, 1))
-    other = np.random.default_rng(9).uniform(-1, 1, (len(samples), 5))
-    reused, wide = _lockstep(a, b, samples, other)
-    assert 0 < reused < len(samples)  # both paths ran: GA iterations invalidate the record
+@pytest.mark.parametrize("n", [5, 3])
+def test_reused_match_set_gives_the_same_model_and_state(n):
+    a, b = _pair(n=n)
+    samples = list(_stream(2500, n, 2, 1))
+    other = np.random.default_rng(9).uniform(-1, 1, (len(samples), n))
+    reused, tracked, _ = _lockstep(a, b, samples, other)
+    assert reused == len(samples)  # every update records its match set, GA or not
+    assert tracked > 0  # match sets carried through GA invocations
     sa, sb = a.get_state(), b.get_state()
     assert sa.keys() == sb.keys()
     for k in sa:
@@ -58,7 +62,8 @@ def test_reuse_with_wide_matching_and_condensation():
                  compact_at=1800)
     samples = list(_stream(2000, 4, 2, 2))
     other = np.random.default_rng(10).uniform(-1, 1, (len(samples), 4))
-    _, wide = _lockstep(a, b, samples, other)
+    reused, _, wide = _lockstep(a, b, samples, other)
+    assert reused == len(samples) - 1  # the compaction at 1800 drops the record
     assert wide > 0
     sa, sb = a.get_state(), b.get_state()
     for k in sa:
@@ -74,6 +79,7 @@ def test_set_state_and_compaction_drop_the_record():
     assert a.impl.core.pop.reuse[0] >= 0
     a.set_state(a.get_state())
     assert a.impl.core.pop.reuse[0] == -1
+    assert not a.impl.core.pop.inm.any()  # the GA's marks are cleared after every use
     a.jacobian(samples[-1].q)
     if a.impl.compact() > 0:
         assert a.impl.core.pop.reuse[0] == -1
