@@ -47,16 +47,16 @@ from kinlearn_lwpr.layout import (
 def metric_derivatives(metric: np.ndarray, d: int, k: int, dx: np.ndarray, dwdq: float,
                        ddwdqdq: float, diag_only: bool, penalty: float, meta: bool,
                        dwdM: np.ndarray, dJ2dM: np.ndarray,
-                       ddwdMdM: np.ndarray, ddJ2dMdM: np.ndarray) -> None:
+                       ddwdMdM: np.ndarray, ddJ2dMdM: np.ndarray, n: int) -> None:
     """Derivatives of the activation w and of the penalty J2 with respect to M (RF d, k).
 
     With q = dx^T D dx = |M dx|^2: dq/dM_nm = 2 dx_m (M dx)_n, dJ2/dM = 4 gamma' (M D),
     and (meta only) the diagonal second derivatives
     d2w/dM_nm^2 = w'' (dq/dM_nm)^2 + 2 w' dx_m^2 and
     d2J2/dM_nm^2 = 4 gamma' (D_mm + |M_n.|^2 + M_nm^2), where gamma' = gamma / n.
-    Outputs are packed upper triangles (only the diagonal with ``diag_only``).
+    Outputs are packed upper triangles (only the diagonal with ``diag_only``); n is the
+    size of dx (a compile-time constant where the caller specializes it).
     """
-    n = dx.shape[0]
     p4 = 4.0 * penalty
     if diag_only:
         for i in range(n):
@@ -120,7 +120,8 @@ def update_distance_metric(kern: np.ndarray, metric: np.ndarray, proj: np.ndarra
                            ddwdqdq: float, e_cv: float, e: float, dx: np.ndarray,
                            penalty: float, meta: bool, meta_rate: float, diag_only: bool,
                            dwdM: np.ndarray, dJ2dM: np.ndarray, ddwdMdM: np.ndarray,
-                           ddJ2dMdM: np.ndarray, ps: np.ndarray, deriv_ok: np.ndarray) -> float:
+                           ddJ2dMdM: np.ndarray, ps: np.ndarray, deriv_ok: np.ndarray,
+                           n: int) -> float:
     """One gradient step on the M of RF k of output d, after its regression update.
 
     Args:
@@ -146,11 +147,12 @@ def update_distance_metric(kern: np.ndarray, metric: np.ndarray, proj: np.ndarra
         ddJ2dMdM: scratch (T,).
         ps: scratch (n,).
         deriv_ok: scratch (n,).
+        n: the input dimension (a compile-time constant where
+            :func:`kinlearn_lwpr.update.update_sample` specializes it).
 
     Returns:
         The transient multiplier used (0 when the RF has too little data yet).
     """
-    n = dx.shape[0]
     n_reg = int(scal[d, k, N_REG])
     lam0 = proj[d, k, 0, LAMBDA]
     for j in range(n_reg):
@@ -194,7 +196,7 @@ def update_distance_metric(kern: np.ndarray, metric: np.ndarray, proj: np.ndarra
     wW = w / W
 
     metric_derivatives(metric, d, k, dx, dwdq, ddwdqdq, diag_only, penalty, meta,
-                       dwdM, dJ2dM, ddwdMdM, ddJ2dMdM)
+                       dwdM, dJ2dM, ddwdMdM, ddJ2dMdM, n)
 
     ddJ1dwdw = 0.0
     if meta:

@@ -112,7 +112,7 @@ def predict(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.nd
             yk = scal[d, k, BETA0]
             if with_conf:
                 n_use = projections_in_use(proj, scal, d, k, n)
-                project(proj, d, k, n_use, xmz, s, tmp)
+                project(proj, d, k, n_use, xmz, s, tmp, n)
                 ss = 0.0
                 for j in range(n_use):
                     yk += proj[d, k, j, BETA] * s[j]

@@ -16,7 +16,7 @@ from kinlearn_lwpr.layout import BETA, N_DATA, N_REG, P_BLK, SLOPE, SLOPE_OK, U0
 
 @helper
 def project_residuals(proj: np.ndarray, d: int, k: int, n_reg: int, x: np.ndarray,
-                      s: np.ndarray, xres: np.ndarray) -> None:
+                      s: np.ndarray, xres: np.ndarray, n: int) -> None:
     """Projections s_j and the residual inputs xres_j of every stage j < n_reg.
 
     Args:
@@ -27,8 +27,9 @@ def project_residuals(proj: np.ndarray, d: int, k: int, n_reg: int, x: np.ndarra
         x: mean-zero input, (n,).
         s: output, projected inputs (>= n_reg,).
         xres: output, residual inputs (>= n_reg, n); row j is the input of stage j.
+        n: the input dimension (a compile-time constant where the caller specializes it,
+            see :func:`kinlearn_lwpr.update.update_sample`).
     """
-    n = x.shape[0]
     u0 = U0 + U_BLK * n
     p0 = U0 + P_BLK * n
     for i in range(n):
@@ -45,9 +46,8 @@ def project_residuals(proj: np.ndarray, d: int, k: int, n_reg: int, x: np.ndarra
 
 @helper
 def project(proj: np.ndarray, d: int, k: int, n_reg: int, x: np.ndarray, s: np.ndarray,
-            tmp: np.ndarray) -> None:
-    """Projections s_j, j < n_reg, of the mean-zero input x (``tmp``: scratch of size n)."""
-    n = x.shape[0]
+            tmp: np.ndarray, n: int) -> None:
+    """Projections s_j, j < n_reg, of the mean-zero input x of size n (``tmp``: scratch)."""
     u0 = U0 + U_BLK * n
     p0 = U0 + P_BLK * n
     for i in range(n):
@@ -62,13 +62,12 @@ def project(proj: np.ndarray, d: int, k: int, n_reg: int, x: np.ndarray, s: np.n
 
 
 @helper
-def slope(proj: np.ndarray, rfvec: np.ndarray, d: int, k: int, n_reg: int) -> None:
-    """Gradient of the local model sum_j beta_j s_j(x) with respect to x, into rfvec SLOPE.
+def slope(proj: np.ndarray, rfvec: np.ndarray, d: int, k: int, n_reg: int, n: int) -> None:
+    """Gradient of the local model sum_j beta_j s_j(x) (n inputs) with respect to x, into SLOPE.
 
     Reverse accumulation through the deflation: g_{n_reg} = 0,
     g_j = g_{j+1} + (beta_j - p_j . g_{j+1}) u_j, and the slope is g_0.
     """
-    n = rfvec.shape[3]
     u0 = U0 + U_BLK * n
     p0 = U0 + P_BLK * n
     for i in range(n):
@@ -96,5 +95,5 @@ def ensure_slope(proj: np.ndarray, rfvec: np.ndarray, scal: np.ndarray, d: int, 
                  n: int) -> None:
     """Compute the cached slope of RF (d, k) if an update invalidated it."""
     if scal[d, k, SLOPE_OK] == 0.0:
-        slope(proj, rfvec, d, k, projections_in_use(proj, scal, d, k, n))
+        slope(proj, rfvec, d, k, projections_in_use(proj, scal, d, k, n), n)
         scal[d, k, SLOPE_OK] = 1.0

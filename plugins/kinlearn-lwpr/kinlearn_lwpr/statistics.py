@@ -78,7 +78,8 @@ def update_means(rfvec: np.ndarray, proj: np.ndarray, scal: np.ndarray, d: int, 
 @helper
 def update_regression(proj: np.ndarray, scal: np.ndarray, d: int, k: int, x: np.ndarray,
                       y: float, w: float, s: np.ndarray, xres: np.ndarray, e_cv: np.ndarray,
-                      ytarget: np.ndarray, tmp: np.ndarray) -> tuple[float, float, float]:
+                      ytarget: np.ndarray, tmp: np.ndarray, n_c: int
+                      ) -> tuple[float, float, float]:
     """One incremental PLS step on a mean-zero sample (x, y) with weight w.
 
     Updates the projection directions u_j (normalized sum of w ytarget_j xres_j,
@@ -101,6 +102,10 @@ def update_regression(proj: np.ndarray, scal: np.ndarray, d: int, k: int, x: np.
         e_cv: scratch ((n, n), (n,), (n,), (n,)).
         ytarget: scratch ((n, n), (n,), (n,), (n,)).
         tmp: scratch ((n, n), (n,), (n,), (n,)).
+        n_c: n, passed on to the projections (a compile-time constant where
+            :func:`kinlearn_lwpr.update.update_sample` specializes it; this function's own
+            loops keep the run-time n: unrolling them would let the compiler fuse other
+            multiply-adds, which changes the last bits).
 
     Returns:
         (yp, e_cv, e): prediction of the mean-zero output after the update,
@@ -113,7 +118,7 @@ def update_regression(proj: np.ndarray, scal: np.ndarray, d: int, k: int, x: np.
     p0 = U0 + P_BLK * n
     sxy0 = U0 + SXY_BLK * n
     ssx0 = U0 + SSX_BLK * n
-    project_residuals(proj, d, k, n_reg, x, s, xres)
+    project_residuals(proj, d, k, n_reg, x, s, xres, n_c)
 
     yres = 0.0
     for j in range(n_reg):
@@ -152,7 +157,7 @@ def update_regression(proj: np.ndarray, scal: np.ndarray, d: int, k: int, x: np.
         ws2_sss2 += wsj * wsj * inv_sss2
     scal[d, k, SSP] = proj[d, k, n_reg - 1, LAMBDA] * scal[d, k, SSP] + ws2_sss2
 
-    project(proj, d, k, n_reg, x, s, tmp)
+    project(proj, d, k, n_reg, x, s, tmp, n_c)
     n_use = n_reg
     if proj[d, k, n_reg - 1, N_DATA] <= 2.0 * n:
         n_use = n_reg - 1

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from kinlearn_lwpr.compiled import entry
+from kinlearn_lwpr.compiled import entry, helper
 from kinlearn_lwpr.distance_metric import update_distance_metric
 from kinlearn_lwpr.kernel import activation, active_set, distance_limit, offset
 from kinlearn_lwpr.layout import (
@@ -52,6 +52,9 @@ from kinlearn_lwpr.projection import ensure_slope
 from kinlearn_lwpr.statistics import update_means, update_regression
 from kinlearn_lwpr.structure import check_add_projection, init_rf, remove_rf
 
+#: input dimensions for which :func:`update_sample` compiles a specialized copy (arm7).
+SPECIALIZED_N = 7
+
 
 @entry
 def update_sample(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.ndarray,
@@ -61,6 +64,28 @@ def update_sample(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec:
                   wv: np.ndarray, wm: np.ndarray, wt: np.ndarray, idx: np.ndarray,
                   dist: np.ndarray, cand: np.ndarray, n_cand: np.ndarray,
                   cand_z: np.ndarray) -> int:
+    """Learn one normalized sample (see :func:`learn_sample`).
+
+    For n = ``SPECIALIZED_N`` the projections are compiled with n a constant (their
+    loops unrolled); the arithmetic, and so every result bit, is the same.
+    """
+    if z.shape[0] == SPECIALIZED_N:
+        return learn_sample(kern, metric, proj, rfvec, scal, count, n_pruned, stats, init, cfg,
+                            z, u, y, out, wv, wm, wt, idx, dist, cand, n_cand, cand_z,
+                            SPECIALIZED_N)
+    return learn_sample(kern, metric, proj, rfvec, scal, count, n_pruned, stats, init, cfg,
+                        z, u, y, out, wv, wm, wt, idx, dist, cand, n_cand, cand_z,
+                        z.shape[0])
+
+
+@helper
+def learn_sample(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.ndarray,
+                 scal: np.ndarray, count: np.ndarray, n_pruned: np.ndarray,
+                 stats: np.ndarray, init: np.ndarray, cfg: np.ndarray,
+                 z: np.ndarray, u: np.ndarray, y: np.ndarray, out: np.ndarray,
+                 wv: np.ndarray, wm: np.ndarray, wt: np.ndarray, idx: np.ndarray,
+                 dist: np.ndarray, cand: np.ndarray, n_cand: np.ndarray,
+                 cand_z: np.ndarray, n_c: int) -> int:
     """Learn one normalized sample.
 
     Args:
@@ -95,6 +120,7 @@ def update_sample(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec:
             as candidates of a query at z.
         cand_z: the :class:`kinlearn_lwpr.workspace.Workspace` arrays; the scanned RFs are recorded
             as candidates of a query at z.
+        n_c: n, a compile-time constant in the specialized copy (used by the projections).
 
     Returns:
         The largest RF count over the outputs afterwards.
@@ -168,21 +194,22 @@ def update_sample(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec:
             scal[d, k, W_LAST] = w
             ymz = update_means(rfvec, proj, scal, d, k, u, yd, w, centered, xmz)
             yp_k, e_cv_k, e_k = update_regression(proj, scal, d, k, xmz, ymz, w, s, xres, e_cv,
-                                                  ytarget, tmp)
+                                                  ytarget, tmp, n_c)
             if scal[d, k, TRUST] != 0.0:
                 yp += w * (yp_k + scal[d, k, BETA0])
                 sum_w += w
             if update_d:
                 update_distance_metric(kern, metric, proj, scal, d, k, w, dwdq, ddwdqdq,
                                        e_cv_k, e_k, dx, cfg[C_PENALTY], meta, cfg[C_META_RATE],
-                                       diag_only, dwdM, dJ2dM, ddwdMdM, ddJ2dMdM, ps, deriv_ok)
+                                       diag_only, dwdM, dJ2dM, ddwdMdM, ddJ2dMdM, ps, deriv_ok,
+                                       n_c)
             check_add_projection(proj, scal, d, k, n, cfg)
             for j in range(int(scal[d, k, N_REG])):
                 lam = proj[d, k, j, LAMBDA]
                 proj[d, k, j, N_DATA] = proj[d, k, j, N_DATA] * lam + 1.0
                 proj[d, k, j, LAMBDA] = tau * lam + final * (1.0 - tau)
             # the slope queries need, computed while the RF is in cache
-            ensure_slope(proj, rfvec, scal, d, k, n)
+            ensure_slope(proj, rfvec, scal, d, k, n_c)
 
         out[d, 0] = yp / sum_w if sum_w > 0.0 else 0.0
         out[d, 1] = w_max

@@ -40,7 +40,7 @@ def test_metric_derivatives_match_finite_differences(diag_only):
     metric[0, 0, D_METRIC] = _packed(M.T @ M)
     w = _w(M, dx)
     out = [np.zeros(n * (n + 1) // 2) for _ in range(4)]
-    metric_derivatives(metric, 0, 0, dx, -0.5 * w, 0.25 * w, diag_only, gamma, True, *out)
+    metric_derivatives(metric, 0, 0, dx, -0.5 * w, 0.25 * w, diag_only, gamma, True, *out, n)
     dwdM, dJ2dM, ddwdMdM, ddJ2dMdM = out
     h = 1e-5
     elements = _positions(n)[:n] if diag_only else _positions(n)

@@ -19,7 +19,7 @@ def _random_rf(n, n_reg, seed):
 def _predict(proj, n_reg, x):
     n = x.shape[0]
     s = np.zeros(n)
-    project(proj, 0, 0, n_reg, x, s, np.zeros(n))
+    project(proj, 0, 0, n_reg, x, s, np.zeros(n), n)
     return float(proj[0, 0, :n_reg, BETA] @ s[:n_reg])
 
 
@@ -28,7 +28,7 @@ def test_projection_deflates_step_by_step():
     proj = _random_rf(n, n_reg, 1)
     x = np.random.default_rng(2).normal(size=n)
     s, xres = np.zeros(n), np.zeros((n, n))
-    project_residuals(proj, 0, 0, n_reg, x, s, xres)
+    project_residuals(proj, 0, 0, n_reg, x, s, xres, n)
     r = x.copy()
     for j in range(n_reg):
         u = proj[0, 0, j, U0 + U_BLK * n: U0 + (U_BLK + 1) * n]
@@ -37,7 +37,7 @@ def test_projection_deflates_step_by_step():
         assert np.isclose(s[j], u @ r)
         r = r - p * (u @ r)
     s2 = np.zeros(n)
-    project(proj, 0, 0, n_reg, x, s2, np.zeros(n))
+    project(proj, 0, 0, n_reg, x, s2, np.zeros(n), n)
     np.testing.assert_allclose(s2[:n_reg], s[:n_reg])
 
 
@@ -45,7 +45,7 @@ def test_slope_is_the_gradient_of_the_local_model():
     n, n_reg = 7, 4
     proj = _random_rf(n, n_reg, 3)
     rfvec = np.zeros((1, 1, N_RFVEC, n))
-    slope(proj, rfvec, 0, 0, n_reg)
+    slope(proj, rfvec, 0, 0, n_reg, n)
     g = rfvec[0, 0, SLOPE]
     rng = np.random.default_rng(4)
     x = rng.normal(size=n)
