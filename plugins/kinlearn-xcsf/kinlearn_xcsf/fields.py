@@ -261,9 +261,9 @@ def _window4(pop: Population, x: np.ndarray, s0: int, p0: int, size: int, lim: n
              tol: np.float32, first: bool) -> None:
     """Clear the flags of RFs whose projection on coordinates s0..s0+3 misses x (SIMD).
 
-    The first window sets the flags of all live RFs. A later one only runs on the 8-byte
-    words of flags that hold a candidate: a flag already 0 stays 0 whatever the test
-    gives, so skipping those words leaves every flag as the full pass would.
+    The first window sets the flags of all live RFs, a later one clears more. (Running a
+    later window only on the 8-byte words of flags that still hold a candidate gives the
+    same flags but measured 68 us per match against 40 us: it no longer vectorizes.)
     """
     ct, pq, flags = pop.ct32, pop.pq, pop.flags
     z0, z1 = np.float32(x[s0]), np.float32(x[s0 + 1])
@@ -290,25 +290,21 @@ def _window4(pop: Population, x: np.ndarray, s0: int, p0: int, size: int, lim: n
             # float32 with a margin proportional to the terms' magnitude: a superset
             flags[j] = np.uint8(diag + off <= lim + tol * mag)
         return
-    words = flags.view(np.uint64)
-    for w in range((size + 7) // 8):
-        if words[w] == 0:
-            continue
-        for j in range(8 * w, min(8 * w + 8, size)):
-            d0 = z0 - k0[j]
-            d1 = z1 - k1[j]
-            d2 = z2 - k2[j]
-            d3 = z3 - k3[j]
-            t01 = a01[j] * d0 * d1
-            t02 = a02[j] * d0 * d2
-            t03 = a03[j] * d0 * d3
-            t12 = a12[j] * d1 * d2
-            t13 = a13[j] * d1 * d3
-            t23 = a23[j] * d2 * d3
-            diag = a00[j] * d0 * d0 + a11[j] * d1 * d1 + a22[j] * d2 * d2 + a33[j] * d3 * d3
-            off = t01 + t02 + t03 + t12 + t13 + t23
-            mag = diag + abs(t01) + abs(t02) + abs(t03) + abs(t12) + abs(t13) + abs(t23)
-            flags[j] &= np.uint8(diag + off <= lim + tol * mag)
+    for j in range(size):
+        d0 = z0 - k0[j]
+        d1 = z1 - k1[j]
+        d2 = z2 - k2[j]
+        d3 = z3 - k3[j]
+        t01 = a01[j] * d0 * d1
+        t02 = a02[j] * d0 * d2
+        t03 = a03[j] * d0 * d3
+        t12 = a12[j] * d1 * d2
+        t13 = a13[j] * d1 * d3
+        t23 = a23[j] * d2 * d3
+        diag = a00[j] * d0 * d0 + a11[j] * d1 * d1 + a22[j] * d2 * d2 + a33[j] * d3 * d3
+        off = t01 + t02 + t03 + t12 + t13 + t23
+        mag = diag + abs(t01) + abs(t02) + abs(t03) + abs(t12) + abs(t13) + abs(t23)
+        flags[j] &= np.uint8(diag + off <= lim + tol * mag)
 
 
 @njit(cache=True)
