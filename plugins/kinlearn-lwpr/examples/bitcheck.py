@@ -34,7 +34,7 @@ import numpy as np
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.learning import RegressionSpec, create, create_regressor
 from kinlearn.robots import load_robot
-from kinlearn.testing.streams import kinematic_stream
+from kinlearn.testing import TaskPositions, kinematic_stream
 
 STREAM = "/work/results/lwpr-diag/stream-s0-200k.npz"
 
@@ -43,12 +43,7 @@ def _arm7() -> tuple[object, object, object]:
     robot = load_robot("arm7")
     tk = TaskKinematics.of(robot, "cartesian")
 
-    class _Task:
-        def position_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-            _, x, J = tk.task_jacobian(q)
-            return x, J
-
-    return robot, tk, _Task()
+    return robot, tk, TaskPositions(tk)
 
 
 def _fixed_q(robot: object, n: int = 60) -> np.ndarray:

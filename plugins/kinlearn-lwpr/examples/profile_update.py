@@ -18,7 +18,7 @@ import numpy as np
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.learning import create
 from kinlearn.robots import load_robot
-from kinlearn.testing.streams import kinematic_stream
+from kinlearn.testing import TaskPositions, kinematic_stream
 from kinlearn_lwpr import layout as L
 
 
@@ -32,14 +32,10 @@ def main(argv: list[str] | None = None) -> None:
     robot = load_robot("arm7")
     tk = TaskKinematics.of(robot, "cartesian")
 
-    class _Task:
-        def position_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-            _, x, J = tk.task_jacobian(q)
-            return x, J
-
     spec = robot.spec(n_task=3, seed=args.seed)
     learner = create("lwpr", spec, init_D=27.0)
-    stream = list(kinematic_stream(_Task(), spec, args.samples + args.block, seed=args.seed + 1))
+    stream = list(kinematic_stream(TaskPositions(tk), spec, args.samples + args.block,
+                                   seed=args.seed + 1))
     for s in stream[: args.samples]:
         learner.learn(s)
         learner.jacobian(s.q)

@@ -13,7 +13,7 @@ from kinlearn.cli_util import parse_overrides
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.learning import create, discover
 from kinlearn.robots import load_robot
-from kinlearn.testing.streams import kinematic_stream, relative_error
+from kinlearn.testing.streams import TaskPositions, kinematic_stream, relative_error
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -37,15 +37,10 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     robot = load_robot(args.robot)
     tk = TaskKinematics.of(robot, args.task_space)
 
-    class _Task:
-        def position_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-            _, x, J = tk.task_jacobian(q)
-            return x, J
-
     spec = robot.spec(n_task=tk.dim, seed=args.seed)
     learner = create(args.name, spec, **params)
     total = args.warmup + args.samples * args.repeats
-    stream = kinematic_stream(_Task(), spec, total, seed=args.seed + 1)
+    stream = kinematic_stream(TaskPositions(tk), spec, total, seed=args.seed + 1)
     samples = list(stream)
     for s in samples[: args.warmup]:
         learner.learn(s)

@@ -17,6 +17,7 @@ or get one pytest test per check::
 from kinlearn.testing.checks import Check, ConformanceError, KitConfig, check_learner, iter_checks
 from kinlearn.testing.pytest_helper import learner_checks
 from kinlearn.testing.streams import (
+    TaskPositions,
     constant_problem,
     constant_stream,
     kinematic_stream,
@@ -27,6 +28,7 @@ __all__ = [
     "Check",
     "ConformanceError",
     "KitConfig",
+    "TaskPositions",
     "check_learner",
     "constant_problem",
     "constant_stream",

@@ -29,13 +29,30 @@ def constant_stream(spec: LearnerSpec, J: FloatArray, n: int, seed: int = 1,
         yield Sample(q=q, dq=dq, x=J @ q, dx=J @ dq)
 
 
+class TaskPositions:
+    """A task space as :func:`kinematic_stream` reads it: ``position_jacobian(q) -> (x, J)``.
+
+    Args:
+        task_kin: a :class:`kinlearn.kinematics.TaskKinematics` (x and J of its task space).
+    """
+
+    def __init__(self, task_kin: object) -> None:
+        self.task_kin = task_kin
+
+    def position_jacobian(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Task position x and task Jacobian J at q."""
+        _, x, J = self.task_kin.task_jacobian(q)  # type: ignore[attr-defined]
+        return x, J
+
+
 def kinematic_stream(kin: object, spec: LearnerSpec, n: int, seed: int = 1,
                      speed: float = 0.5, box: tuple[FloatArray, FloatArray] | None = None,
                      ) -> Iterator[Sample]:
     """Samples of a robot's true kinematics: uniform random q, dx = J(q) dq exactly.
 
     Args:
-        kin: an object with ``position_jacobian(q) -> (x, J)`` (e.g. kinlearn.kinematics.Kinematics).
+        kin: an object with ``position_jacobian(q) -> (x, J)`` (kinlearn.kinematics.Kinematics,
+            or :class:`TaskPositions` of a task space).
         spec: the learning problem (joint limits).
         n: number of samples.
         seed: seed of the stream.
