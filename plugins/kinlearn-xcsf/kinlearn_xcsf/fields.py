@@ -258,12 +258,11 @@ def box_ratios(pop: Population, x: np.ndarray) -> None:
 
 @njit(cache=True)
 def _window4(pop: Population, x: np.ndarray, s0: int, p0: int, size: int, lim: np.float32,
-             tol: np.float32, first: bool) -> None:
+             tol: np.float32) -> None:
     """Clear the flags of RFs whose projection on coordinates s0..s0+3 misses x (SIMD).
 
-    The first window sets the flags of all live RFs, a later one clears more. (Running a
-    later window only on the 8-byte words of flags that still hold a candidate gives the
-    same flags but measured 68 us per match against 40 us: it no longer vectorizes.)
+    (Running a later window only on the 8-byte words of flags that still hold a candidate
+    gives the same flags but measured 68 us per match against 40 us: it no longer vectorizes.)
     """
     ct, pq, flags = pop.ct32, pop.pq, pop.flags
     z0, z1 = np.float32(x[s0]), np.float32(x[s0 + 1])
@@ -272,24 +271,6 @@ def _window4(pop: Population, x: np.ndarray, s0: int, p0: int, size: int, lim: n
     a00, a01, a02, a03 = pq[p0], pq[p0 + 1], pq[p0 + 2], pq[p0 + 3]
     a11, a12, a13 = pq[p0 + 4], pq[p0 + 5], pq[p0 + 6]
     a22, a23, a33 = pq[p0 + 7], pq[p0 + 8], pq[p0 + 9]
-    if first:
-        for j in range(size):
-            d0 = z0 - k0[j]
-            d1 = z1 - k1[j]
-            d2 = z2 - k2[j]
-            d3 = z3 - k3[j]
-            t01 = a01[j] * d0 * d1
-            t02 = a02[j] * d0 * d2
-            t03 = a03[j] * d0 * d3
-            t12 = a12[j] * d1 * d2
-            t13 = a13[j] * d1 * d3
-            t23 = a23[j] * d2 * d3
-            diag = a00[j] * d0 * d0 + a11[j] * d1 * d1 + a22[j] * d2 * d2 + a33[j] * d3 * d3
-            off = t01 + t02 + t03 + t12 + t13 + t23
-            mag = diag + abs(t01) + abs(t02) + abs(t03) + abs(t12) + abs(t13) + abs(t23)
-            # float32 with a margin proportional to the terms' magnitude: a superset
-            flags[j] = np.uint8(diag + off <= lim + tol * mag)
-        return
     for j in range(size):
         d0 = z0 - k0[j]
         d1 = z1 - k1[j]
@@ -304,6 +285,7 @@ def _window4(pop: Population, x: np.ndarray, s0: int, p0: int, size: int, lim: n
         diag = a00[j] * d0 * d0 + a11[j] * d1 * d1 + a22[j] * d2 * d2 + a33[j] * d3 * d3
         off = t01 + t02 + t03 + t12 + t13 + t23
         mag = diag + abs(t01) + abs(t02) + abs(t03) + abs(t12) + abs(t13) + abs(t23)
+        # float32 with a margin proportional to the terms' magnitude: a superset
         flags[j] &= np.uint8(diag + off <= lim + tol * mag)
 
 
@@ -321,16 +303,15 @@ def match(pop: Population, x: np.ndarray, out: np.ndarray) -> int:
         g = min(4, n)
         tol = np.float32(1e-5)
         lim = np.float32(1.0) + tol
-        if g < 4:
-            for j in range(size):
-                flags[j] = 1
+        for j in range(size):
+            flags[j] = 1
         for j in range(size, flags.shape[0]):
             flags[j] = 0
         for w in range(window_count(n)):
             s0 = window_start(w, n)
             p0 = w * (g * (g + 1) // 2)
             if g == 4:
-                _window4(pop, x, s0, p0, size, lim, tol, w == 0)
+                _window4(pop, x, s0, p0, size, lim, tol)
                 continue
             for j in range(size):  # n < 4: small problems, a plain loop
                 q = np.float32(0.0)
