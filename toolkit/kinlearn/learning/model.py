@@ -2,30 +2,13 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-import numba
 import numpy as np
 
 from kinlearn.learning.types import FloatArray, JacobianLearner, LearnerSpec, Sample
-
-
-@numba.njit(cache=True)
-def _finite(v: FloatArray) -> bool:  # pragma: no cover - compiled
-    for i in range(v.shape[0]):
-        if not math.isfinite(v[i]):
-            return False
-    return True
-
-
-@numba.njit(cache=True)
-def _all_finite(q: FloatArray, dq: FloatArray, x: FloatArray,
-                dx: FloatArray) -> bool:  # pragma: no cover - compiled
-    """True if every entry of the four vectors is finite (~1 us; four NumPy sums cost ~10)."""
-    return _finite(q) and _finite(dq) and _finite(x) and _finite(dx)
 
 
 @dataclass(eq=False)
@@ -59,7 +42,7 @@ class Learner:
                 f"sample has q of size {sample.q.shape[0]} and x of size {sample.x.shape[0]}; "
                 f"learner {self.name!r} expects {n} joints and {m} task dimensions"
             )
-        if not _all_finite(sample.q, sample.dq, sample.x, sample.dx):
+        if not sample.is_finite():
             raise ValueError(f"non-finite sample rejected by learner {self.name!r}: {sample}")
 
     def learn(self, sample: Sample) -> None:
