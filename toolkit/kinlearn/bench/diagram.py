@@ -76,6 +76,37 @@ def drake_overhead(ticks: int, dt: float = 0.05, n: int = 7) -> tuple[float, flo
     return (time.perf_counter() - t0) / ticks, (time.process_time() - c0) / ticks
 
 
+def reaching_framework_cost(name: str, ticks: int) -> tuple[float, float]:
+    """Wall and CPU seconds per tick of the reaching diagram of ``name`` doing no work.
+
+    The diagram of ``build_reaching`` with every Python computation replaced by a constant
+    output (zeros: the plant integrates dq = 0, nothing resets): the same systems, ports,
+    events and Python callbacks, so what remains is Drake's own cost of this topology.
+    """
+    from types import SimpleNamespace
+
+    from pydrake.systems.analysis import Simulator
+
+    from kinlearn.diagrams import build_reaching
+    from kinlearn.scenario import load_scenario
+
+    rd = build_reaching(load_scenario(name), 0)
+    for key in ("sensor", "jacobian", "controller", "supervisor"):
+        core = getattr(rd.systems[key], "core", None)
+        if core is not None:
+            y0 = np.zeros(core.get_output_port(0).size())
+            core._calc_fn = lambda t, u, y=y0: y
+    truth = rd.systems["truth"]
+    truth._memo = SimpleNamespace(J_flat=np.zeros(truth.J_port.size()))
+    truth._memo.at = lambda q, m=truth._memo: m
+    sim = Simulator(rd.diagram)
+    sim.Initialize()
+    dt = rd.systems["supervisor"].dt
+    t0, c0 = time.perf_counter(), time.process_time()
+    sim.AdvanceTo(ticks * dt)
+    return (time.perf_counter() - t0) / ticks, (time.process_time() - c0) / ticks
+
+
 def _time_engine(name: str, engine: str, train_steps: int
                  ) -> tuple[float, float, int, dict[str, Any]]:
     from kinlearn.diagrams import run_drake
@@ -125,6 +156,11 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         1e6 * summarize([w for w, _ in over])["median"]
     out["drake_overhead_cpu_us_per_step_4_trivial_systems"] = \
         1e6 * summarize([c for _, c in over])["median"]
+    for name in ("arm7-cartesian-analytic", "arm7-cartesian-linear"):
+        cost = [reaching_framework_cost(name, args.ticks) for _ in range(args.repeats)]
+        out[f"drake_framework_cpu_us_per_step/{name}"] = \
+            1e6 * summarize([c for _, c in cost])["median"]
+        out[f"drake_framework_us_per_step/{name}"] = 1e6 * summarize([w for w, _ in cost])["median"]
     if {"direct", "drake"} <= set(engines):
         for name in ("arm7-cartesian-analytic", "arm7-cartesian-linear"):
             d, p = out["engines"][f"{name}/drake"], out["engines"][f"{name}/direct"]

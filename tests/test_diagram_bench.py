@@ -1,0 +1,32 @@
+"""`kinlearn bench diagram` runs both engines and reports per-step costs (a very short timing)."""
+
+from __future__ import annotations
+
+import argparse
+import os
+
+import pytest
+
+pytest.importorskip("pydrake")
+
+
+def test_bench_diagram_reports_engines_framework_cost_and_overhead():
+    from kinlearn.bench import diagram
+
+    parser = argparse.ArgumentParser()
+    diagram.add_arguments(parser)
+    args = parser.parse_args(["--train-steps", "300", "--repeats", "1", "--ticks", "200"])
+    affinity = os.sched_getaffinity(0)
+    try:
+        out = diagram.run(args)
+    finally:
+        os.sched_setaffinity(0, affinity)
+    for name in ("arm7-cartesian-analytic", "arm7-cartesian-linear"):
+        drake, direct = out["engines"][f"{name}/drake"], out["engines"][f"{name}/direct"]
+        assert drake["final"] == direct["final"]          # same protocol, same numbers
+        assert drake["cpu_us_per_step"] > 0 and direct["cpu_us_per_step"] > 0
+        assert drake["overhead_vs_direct_cpu_us_per_step"] == pytest.approx(
+            drake["cpu_us_per_step"] - direct["cpu_us_per_step"])
+        assert 0 < out[f"drake_framework_cpu_us_per_step/{name}"] < drake["cpu_us_per_step"]
+    assert out["drake_overhead_cpu_us_per_step_4_trivial_systems"] > 0
+    assert out["steps_per_s"] == out["engines"]["arm7-cartesian-linear/drake"]["steps_per_s"]
