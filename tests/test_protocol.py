@@ -93,6 +93,24 @@ def test_test_secondary_gain_changes_the_tests_only():
     assert c.parts.test_controller.secondary.gain == 0.0
 
 
+def test_the_test_interval_does_not_change_training():
+    """Test phases leave training alone: a run tested every 100 steps ends with the same model
+    and the same final test as one tested only at the end (so coarser test intervals give the
+    full protocol's final figures)."""
+    sparse = load_scenario("arm7-cartesian-rbfn", {"protocol.train_steps": 300,
+                                                   "protocol.test_every": 300,
+                                                   "protocol.test_tasks": 20})
+    dense = load_scenario("arm7-cartesian-rbfn", {"protocol.train_steps": 300,
+                                                  "protocol.test_every": 100,
+                                                  "protocol.test_tasks": 20})
+    a, b = run_direct(sparse, 2), run_direct(dense, 2)
+    assert [r["train_step"] for r in b.curve] == [100, 200, 300]
+    test_metrics = ("gr", "pe", "ae_deg", "steps", "n_rfs", "jac_err")
+    assert [a.final[k] for k in test_metrics] == [b.final[k] for k in test_metrics]
+    for k, v in a.parts.source.learner.get_state().items():
+        np.testing.assert_array_equal(v, b.parts.source.learner.get_state()[k])
+
+
 def test_test_secondary_gain_is_checked():
     from kinlearn.errors import ConfigError
 
