@@ -1,11 +1,12 @@
 # iCub visual servoing (thesis ch. 9) learned by XCSF from perceived ball positions: 50 k steps
 # of goal babbling (with 0.1 rad/s exploration noise: the neck has no secondary constraint and
-# would never move under J = 0), asterisk test every 1000 steps, condensation over the last 5 %.
+# would never move under J = 0), asterisk test every 1000 steps, condensation from 35 k steps on and
+# greedy compaction (thesis 4.5.2) at 49.5 k learned samples (thesis Fig. 9.6d: ~30 RFs left).
 # Ideal perception quantized to 0.1 px: the precision of the rendered sub-pixel centroids
 # (docs/icub.md). Any learner: `--set learner.name=rbfn --set learner.params={}`.
 experiment: icub-visual-servoing
 description: iCub left arm + neck, XCSF learns the 3 x 6 Jacobian of the perceived ball from goal babbling, split into arm and neck columns; asterisk tests (thesis 9.3, Fig. 9.5-9.6)
-learner: {name: xcsf, params: {n_max: 2000, eps0: 0.005, theta_ga: 200, cover_radius_min: 0.3, cover_radius_max: 0.3, condense_after: 47500}}
+learner: {name: xcsf, params: {n_max: 2000, eps0: 0.005, theta_ga: 200, cover_radius_min: 0.3, cover_radius_max: 0.3, condense_after: 35000, compact_at: 49500}}
 perception: {mode: ideal, quantum: 0.1, target_quantum: 0.1}
 servo: {damping: 0.005, v_max: 0.30, accel: 0.60, arm_center_gain: 0.5, head_gain: 3.0, head_speed: 0.30, dq_max: 2.0}
 scene: {time_step: 0.005, control_dt: 0.05, kp: 100.0, kd: 4.0, effort_limit: 40.0, gravity_feedforward: true}
