@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import math
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,6 +20,7 @@ import yaml
 from kinlearn.errors import ConfigError, UnknownNameError
 from kinlearn.learning.params import _matches
 from kinlearn.resources import scenarios_dir
+from kinlearn.robots import catalog_names
 
 
 @dataclass
@@ -28,8 +30,9 @@ class RobotConfig:
     Attributes:
         name: catalog name (``kinlearn robots``), e.g. ``arm7``.
         urdf: path of a URDF of your own (then ``joints`` and ``ee_frame`` are required).
-        joints: chain joints of that URDF, in order.
-        ee_frame: end-effector frame of that URDF.
+        joints: chain joints of that URDF, in order (only with ``urdf``: a catalog robot has
+            its own chain, and setting them for it is an error).
+        ee_frame: end-effector frame of that URDF (only with ``urdf``, as ``joints``).
     """
 
     name: str = "arm7"
@@ -44,7 +47,7 @@ class TaskSpaceConfig:
 
     Attributes:
         kind: ``cartesian`` (x, y, z [m]) or ``egocentric`` (phi [rad], psi [rad], d [m]).
-        viewpoint: egocentric viewpoint [m] in the robot frame.
+        viewpoint: egocentric viewpoint [m] in the robot frame: 3 finite numbers.
     """
 
     kind: str = "cartesian"
@@ -62,6 +65,11 @@ class LearnerConfig:
             to start from instead of a fresh learner; it must come from the plugin ``name``, and
             its own saved params apply (``params`` must then be empty). With
             ``protocol.train_steps: 0`` the run only tests that model (``kinlearn retest``).
+            The model's header must agree with the scenario where it records them
+            (``robot``, ``task_space``, the egocentric ``viewpoint``). A relative path written
+            in the scenario file is looked up in that file's folder first, then in the
+            current directory; a relative path given with ``--set`` (or to
+            :func:`scenario_from_dict`) is relative to the current directory.
     """
 
     name: str = "analytic"
@@ -75,20 +83,23 @@ class ControllerConfig:
 
     Attributes:
         kind: ``svd`` (eq. 7.17, smooth damping) or ``qp`` (joint-limit aware).
-        damping: lambda of the smooth damping h(w) [dimensionless singular value]; thesis 0.005.
+        damping: lambda of the smooth damping h(w) [dimensionless singular value], >= 0;
+            thesis 0.005.
         secondary: nullspace constraint: ``center`` (eq. 8.7), ``posture`` (eq. 7.15) or ``none``.
-        secondary_gain: gain of the centre constraint [1/s]; thesis 1.
-        posture_joint: joint index (0-based) of the preferred-posture constraint.
-        posture_value: its preferred angle [rad].
-        posture_speed: its speed [rad/s].
+        secondary_gain: gain of the centre constraint [1/s], >= 0; thesis 1.
+        posture_joint: joint index (0-based, below the robot's number of joints) of the
+            preferred-posture constraint.
+        posture_value: its preferred angle [rad], within that joint's limits.
+        posture_speed: its speed [rad/s], > 0.
         solver: QP backend (qp only; default ``box``, kinlearn's exact box-QP solver; ``osqp``,
             ``proxsuite``, ``daqp``, ``qpsolvers:<name>`` by name).
-        rho: QP regularization on |dq|^2 [m^2/rad^2].
-        w0: QP weight of the secondary velocity [m^2/rad^2].
-        margin: QP distance kept from the joint limits [rad].
+        rho: QP regularization on |dq|^2 [m^2/rad^2], >= 0 (qp: rho + w0 > 0).
+        w0: QP weight of the secondary velocity [m^2/rad^2], >= 0.
+        margin: QP distance kept from the joint limits [rad], >= 0 and at most half of every
+            joint range.
         dq_max: joint speed limit [rad/s] of both controllers (svd scales a faster command
             down, qp constrains it); 3 rad/s, the velocity limit of robots/arm7/arm7.urdf;
-            0 removes it from svd.
+            0 removes it from svd (qp needs > 0).
     """
 
     kind: str = "svd"
@@ -110,8 +121,10 @@ class PlantConfig:
     """The simulated arm.
 
     Attributes:
-        kind: ``kinematic`` (q <- clip(q + dq dt)) or ``physics`` (Drake MultibodyPlant, iCub).
-        dt: control period [s]; thesis 0.05.
+        kind: ``kinematic`` (q <- clip(q + dq dt)), the only plant of these scenarios;
+            ``physics`` (Drake MultibodyPlant) is the iCub scenarios' plant
+            (``experiment: icub-visual-servoing``) and an error here.
+        dt: control period [s], > 0; thesis 0.05.
     """
 
     kind: str = "kinematic"
@@ -123,22 +136,23 @@ class ProtocolConfig:
     """The learn-and-test protocol of thesis ch. 8 (spec ALGORITHMS.md section 8).
 
     Attributes:
-        train_steps: control steps of online learning in all (0: one test phase only).
-        test_every: training steps between two test phases.
-        test_tasks: tasks in the fixed test set.
-        test_seed: seed of the fixed test set (the same for every run).
-        task_distance: minimal Cartesian task displacement delta_min [m].
-        goal_threshold: Cartesian distance below which a goal counts as reached [m].
-        step_limit: steps per task before it counts as failed.
-        v_max: maximal desired task speed [task units/s].
-        accel: desired task acceleration [task units/s^2].
-        sample_min_error: skip samples whose |dx - J dq| is below this [task units/s]; 0 keeps all.
+        train_steps: control steps of online learning in all, >= 0 (0: one test phase only).
+        test_every: training steps between two test phases, > 0.
+        test_tasks: tasks in the fixed test set, > 0.
+        test_seed: seed of the fixed test set (the same for every run), >= 0.
+        task_distance: minimal Cartesian task displacement delta_min [m], > 0.
+        goal_threshold: Cartesian distance below which a goal counts as reached [m], > 0.
+        step_limit: steps per task before it counts as failed, > 0.
+        v_max: maximal desired task speed [task units/s], > 0.
+        accel: desired task acceleration [task units/s^2], > 0.
+        sample_min_error: skip samples whose |dx - J dq| is below this [task units/s], >= 0;
+            0 keeps all.
         learn_at_limits: also learn while a joint sits at its limit (thesis: no).
         test_secondary_gain: gain [1/s] of the joint-centre constraint during test phases;
             ``None`` (default): the controller's ``secondary_gain`` in both phases. In training
             the constraint's nullspace motion is the exploration that excites the joint
             directions the task does not; in a test (learning off) it only leaks through the
-            learned Jacobian's wrong nullspace into the task space (docs/results.md).
+            learned Jacobian's wrong nullspace into the task space (docs/results.md); >= 0.
     """
 
     train_steps: int = 200_000
@@ -164,8 +178,8 @@ class Scenario:
         description: one line on what it reproduces.
         engine: ``direct`` (the pure-Python loop, fast) or ``drake`` (the Drake diagram);
             both give the same numbers.
-        runs: independent runs.
-        seed: seed of run 0; run i uses seed + i.
+        runs: independent runs, > 0.
+        seed: seed of run 0, >= 0 (a NumPy seed); run i uses seed + i.
     """
 
     name: str = ""
@@ -267,39 +281,284 @@ def read_yaml(path: Path) -> dict[str, Any]:
 
 
 def load_scenario(name_or_path: str, overrides: dict[str, Any] | None = None) -> Scenario:
-    """Read a scenario, apply ``overrides`` (dotted keys), and check every key and type."""
+    """Read a scenario, apply ``overrides`` (dotted keys), and check every key, type and value.
+
+    A relative ``learner.init_from`` written in the file is looked up in the file's folder
+    first, then in the current directory; one given in ``overrides`` is relative to the
+    current directory. The model it names must exist and agree with the scenario.
+
+    Raises:
+        ConfigError: naming the file, the dotted key, the value and what was expected.
+    """
     path = find_scenario(name_or_path)
     data = read_yaml(path)
     data.setdefault("name", path.stem)
+    _resolve_init_from(data, path)
     source = str(path)
     for key, value in (overrides or {}).items():
         _set_dotted(data, key, value)
         source = f"{path} (with --set overrides)"
-    return scenario_from_dict(data, source=source)
+    sc = scenario_from_dict(data, source=source)
+    if sc.learner.init_from:
+        check_init_from(sc, source=source)
+    return sc
+
+
+def _resolve_init_from(data: dict[str, Any], path: Path) -> None:
+    """Resolve a relative ``learner.init_from`` of the file against the file's folder.
+
+    Only if the model is there; otherwise the path stays relative to the current directory.
+    """
+    learner = data.get("learner")
+    init = learner.get("init_from") if isinstance(learner, dict) else None
+    if isinstance(init, str) and init and not Path(init).is_absolute():
+        beside = path.parent / init
+        if beside.is_file():
+            learner["init_from"] = str(beside.resolve())
 
 
 def scenario_from_dict(data: dict[str, Any], *, source: str = "<dict>") -> Scenario:
-    """Build and check a :class:`Scenario` from a mapping."""
+    """Build and check a :class:`Scenario` from a mapping (every key, type and value range).
+
+    Raises:
+        ConfigError: naming ``source``, the dotted key, the value and what was expected.
+    """
     sc = _build(Scenario, data, source=source, prefix="")
-    if sc.protocol.train_steps < 0:
-        raise ConfigError(f"{source}: protocol.train_steps must be >= 0, got "
-                          f"{sc.protocol.train_steps}", source=source, field="protocol.train_steps",
-                          value=sc.protocol.train_steps, expected=">= 0 (0: test only)")
-    tsg = sc.protocol.test_secondary_gain
-    if tsg is not None and not (isinstance(tsg, (int, float)) and tsg >= 0):
-        raise ConfigError(f"{source}: protocol.test_secondary_gain must be >= 0 or null, got "
-                          f"{tsg!r}", source=source, field="protocol.test_secondary_gain",
-                          value=tsg, expected=">= 0 [1/s] or null")
-    for name in ("test_every", "test_tasks", "step_limit"):
-        if getattr(sc.protocol, name) <= 0:
-            raise ConfigError(f"{source}: protocol.{name} must be positive, got "
-                              f"{getattr(sc.protocol, name)}", source=source,
-                              field=f"protocol.{name}", value=getattr(sc.protocol, name),
-                              expected="> 0")
-    if sc.runs <= 0:
-        raise ConfigError(f"{source}: runs must be positive, got {sc.runs}", source=source,
-                          field="runs", value=sc.runs, expected="> 0")
+    _check_values(sc, source)
     return sc
+
+
+_GT0, _GE0 = "> 0", ">= 0"
+_RANGES: tuple[tuple[str, str, str, str], ...] = (
+    # dotted key, bound, unit, note (for the message)
+    ("runs", _GT0, "", ""),
+    ("seed", _GE0, "", "(a NumPy seed)"),
+    ("plant.dt", _GT0, "[s]", ""),
+    ("protocol.train_steps", _GE0, "", "(0: one test phase only)"),
+    ("protocol.test_every", _GT0, "[training steps]", ""),
+    ("protocol.test_tasks", _GT0, "[tasks]", ""),
+    ("protocol.test_seed", _GE0, "", "(a NumPy seed)"),
+    ("protocol.task_distance", _GT0, "[m]", ""),
+    ("protocol.goal_threshold", _GT0, "[m]", ""),
+    ("protocol.step_limit", _GT0, "[steps]", ""),
+    ("protocol.v_max", _GT0, "[task units/s]", ""),
+    ("protocol.accel", _GT0, "[task units/s^2]", ""),
+    ("protocol.sample_min_error", _GE0, "[task units/s]", "(0 keeps all samples)"),
+    ("protocol.test_secondary_gain", _GE0, "[1/s]", "or null"),
+    ("controller.damping", _GE0, "", ""),
+    ("controller.secondary_gain", _GE0, "[1/s]", ""),
+    ("controller.posture_joint", _GE0, "", "(a 0-based joint index)"),
+    ("controller.posture_speed", _GT0, "[rad/s]", ""),
+    ("controller.rho", _GE0, "[m^2/rad^2]", ""),
+    ("controller.w0", _GE0, "[m^2/rad^2]", ""),
+    ("controller.margin", _GE0, "[rad]", ""),
+    ("controller.dq_max", _GE0, "[rad/s]", "(0: no limit, svd only)"),
+)
+
+
+def _get(sc: Scenario, dotted: str) -> Any:
+    node: Any = sc
+    for part in dotted.split("."):
+        node = getattr(node, part)
+    return node
+
+
+def _bad(source: str, key: str, value: Any, expected: str, why: str = "") -> ConfigError:
+    text = f"{source}: {key} must be {expected}, got {value!r}"
+    return ConfigError(text + (f"; {why}" if why else ""), source=source, field=key,
+                       value=value, expected=expected)
+
+
+def _check_values(sc: Scenario, source: str) -> None:
+    """Every numeric field in its valid range, and the cross-field rules of the schema."""
+    for key, bound, unit, note in _RANGES:
+        v = _get(sc, key)
+        if v is None and key == "protocol.test_secondary_gain":
+            continue
+        finite = not isinstance(v, float) or math.isfinite(v)
+        if not (finite and (v > 0 if bound == _GT0 else v >= 0)):
+            parts = [bound, unit, "and finite" if isinstance(v, float) else "", note]
+            raise _bad(source, key, v, " ".join(p for p in parts if p))
+    c = sc.controller
+    if not math.isfinite(c.posture_value):
+        raise _bad(source, "controller.posture_value", c.posture_value, "a finite angle [rad]")
+    if c.kind == "qp":
+        if c.dq_max <= 0:
+            raise _bad(source, "controller.dq_max", c.dq_max, "> 0 [rad/s] with controller.kind: qp",
+                       "only svd accepts 0 (no limit)")
+        if c.rho + c.w0 <= 0:
+            raise _bad(source, "controller.rho", c.rho,
+                       "> 0 when controller.w0 is 0 (rho + w0 > 0: a strictly convex QP)")
+    vp = sc.task_space.viewpoint
+    if len(vp) != 3 or not all(math.isfinite(v) for v in vp):
+        raise _bad(source, "task_space.viewpoint", vp, "3 finite numbers [x, y, z] in m")
+    if sc.plant.kind == "physics":
+        raise ConfigError(
+            f"{source}: plant.kind = 'physics' is not available here: these scenarios always run "
+            "the kinematic plant (q <- clip(q + dq dt)); the physics plant (Drake "
+            "MultibodyPlant) is the iCub scenarios' (experiment: icub-visual-servoing, e.g. "
+            "`kinlearn run icub-visual-servoing-analytic`)", source=source, field="plant.kind",
+            value="physics", expected="kinematic")
+    _check_robot(sc, source)
+    _check_learner(sc, source)
+
+
+def _check_robot(sc: Scenario, source: str) -> None:
+    r = sc.robot
+    if r.urdf is None:
+        for key in ("joints", "ee_frame"):
+            value = getattr(r, key)
+            if value is not None:
+                raise ConfigError(
+                    f"{source}: robot.{key} = {value!r} is used only with robot.urdf (a URDF of "
+                    f"your own); the catalog robot {r.name!r} has its own chain (see `kinlearn "
+                    f"robots`): remove robot.{key} or set robot.urdf", source=source,
+                    field=f"robot.{key}", value=value, expected="null without robot.urdf")
+        names = catalog_names()
+        if r.name not in names:
+            close = difflib.get_close_matches(r.name, names, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise ConfigError(f"{source}: robot.name = {r.name!r} is not a catalog robot{hint}; "
+                              f"expected one of {', '.join(names)}, or robot.urdf with "
+                              "robot.joints and robot.ee_frame", source=source,
+                              field="robot.name", value=r.name, expected=" | ".join(names))
+    else:
+        for key in ("joints", "ee_frame"):
+            if not getattr(r, key):
+                what = "joint names, in order" if key == "joints" else "end-effector frame"
+                raise ConfigError(f"{source}: robot.urdf = {r.urdf!r} needs robot.{key} (its "
+                                  f"chain's {what})", source=source, field=f"robot.{key}",
+                                  value=getattr(r, key), expected=what)
+    c = sc.controller
+    if c.secondary != "posture" and c.kind != "qp":
+        return
+    from kinlearn.experiment.setup import robot_of
+
+    robot = robot_of(sc)
+    if c.secondary == "posture":
+        n = robot.n_joints
+        if c.posture_joint >= n:
+            raise _bad(source, "controller.posture_joint", c.posture_joint,
+                       f"a joint index in [0, {n - 1}]", f"robot {robot.name!r} has {n} joints")
+        lo, hi = float(robot.lower[c.posture_joint]), float(robot.upper[c.posture_joint])
+        if not lo <= c.posture_value <= hi:
+            raise _bad(source, "controller.posture_value", c.posture_value,
+                       f"within [{lo:.6g}, {hi:.6g}] rad",
+                       f"the limits of joint {robot.joints[c.posture_joint]!r}")
+    if c.kind == "qp":
+        room = float((robot.upper - robot.lower).min()) / 2
+        if c.margin > room:
+            raise _bad(source, "controller.margin", c.margin, f"<= {room:.6g} rad",
+                       f"half the smallest joint range of robot {robot.name!r}")
+
+
+def _check_learner(sc: Scenario, source: str) -> None:
+    ln = sc.learner
+    if ln.init_from is not None and ln.name == "analytic":
+        raise ConfigError(f"{source}: learner.init_from = {ln.init_from!r} needs a learner "
+                          "plugin as learner.name (the model's), got 'analytic'", source=source,
+                          field="learner.name", value=ln.name, expected="the model's plugin")
+    if ln.init_from:
+        if ln.params:
+            raise ConfigError(f"{source}: learner.init_from = {ln.init_from!r} restores the "
+                              f"model's own params; learner.params must be empty, got "
+                              f"{ln.params!r}", source=source, field="learner.params",
+                              value=ln.params, expected="{}")
+        return
+    if ln.name == "analytic":
+        return
+    from kinlearn.learning import build_params, discover
+
+    info = discover().plugins.get(ln.name)
+    if info is None:   # unknown or broken: kinlearn.learning.create says so when it is used
+        return
+    try:
+        build_params(info.plugin.params, ln.params, owner=f"learner {ln.name!r}")
+    except ConfigError as exc:
+        raise learner_params_error(exc, ln.params, source) from None
+
+
+def learner_params_error(exc: ConfigError, params: dict[str, Any], source: str) -> ConfigError:
+    """``exc`` (from checking a learner's params) restated with the file and dotted key.
+
+    The key is ``learner.params.<name>`` if the error names one parameter, else
+    ``learner.params``.
+    """
+    key = exc.field
+    if not key:   # a check of the params dataclass itself: the one key its message names
+        named = [k for k in params if k in str(exc)]
+        key = named[0] if len(named) == 1 else ""
+    dotted = f"learner.params.{key}" if key else "learner.params"
+    where = f"{source}: " if source else ""
+    shown = f"{dotted} = {params[key]!r}" if key in params else dotted
+    return ConfigError(f"{where}{shown}: {exc}", source=source, field=dotted,
+                       value=params.get(key, params) if key else params, expected=exc.expected)
+
+
+def _extra_robot(sc: Scenario) -> str:
+    """The robot as the runner records it in a model's header (catalog name or URDF path)."""
+    return str(Path(sc.robot.urdf).resolve()) if sc.robot.urdf else sc.robot.name
+
+
+def check_model_header(sc: Scenario, header: dict[str, Any], model: str, source: str = "") -> None:
+    """A saved model's header against the scenario that starts from it (``learner.init_from``).
+
+    Checks the plugin and, where the header's ``extra`` records them (models of ``kinlearn
+    run``), the robot, the task space and the egocentric viewpoint. Models without those
+    fields are accepted.
+
+    Raises:
+        ConfigError: naming the model file, the field and both values.
+    """
+    where = f"{source}: " if source else ""
+    plugin = header.get("plugin")
+    if plugin != sc.learner.name:
+        raise ConfigError(f"{where}learner.init_from = {model!r} is a model of plugin "
+                          f"{plugin!r}, but learner.name is {sc.learner.name!r}",
+                          source=source or model, field="learner.name", value=sc.learner.name,
+                          expected=str(plugin))
+    extra = header.get("extra")
+    if not isinstance(extra, dict):
+        return
+    checks = [("robot", "robot.urdf" if sc.robot.urdf else "robot.name", _extra_robot(sc)),
+              ("task_space", "task_space.kind", sc.task_space.kind)]
+    for name, key, ours in checks:
+        theirs = extra.get(name)
+        if theirs is not None and theirs != ours:
+            raise ConfigError(f"{where}learner.init_from = {model!r} was learned with "
+                              f"{name} {theirs!r} (its header), but the scenario has {key} = "
+                              f"{ours!r}", source=source or model, field=key, value=ours,
+                              expected=str(theirs))
+    vp = extra.get("viewpoint")
+    if sc.task_space.kind == "egocentric" and extra.get("task_space") == "egocentric" \
+            and isinstance(vp, list) and len(vp) == 3:
+        if any(abs(float(a) - float(b)) > 1e-12 for a, b in zip(vp, sc.task_space.viewpoint)):
+            raise ConfigError(f"{where}learner.init_from = {model!r} was learned with the "
+                              f"egocentric viewpoint {vp} (its header), but the scenario has "
+                              f"task_space.viewpoint = {list(sc.task_space.viewpoint)}",
+                              source=source or model, field="task_space.viewpoint",
+                              value=list(sc.task_space.viewpoint), expected=str(vp))
+
+
+def check_init_from(sc: Scenario, *, source: str = "") -> None:
+    """``learner.init_from``: the model file exists, is a kinlearn model, and fits ``sc``.
+
+    Raises:
+        ConfigError: a missing file or a model that does not fit (naming file, key, values).
+        ModelFileError: a corrupt or foreign model file.
+    """
+    from kinlearn.learning import read_header
+
+    model = sc.learner.init_from
+    if not model:
+        return
+    if not Path(model).is_file():
+        where = f"{source}: " if source else ""
+        raise ConfigError(f"{where}learner.init_from = {model!r}: no such model file (a relative "
+                          f"path is looked up beside the scenario file, then in the current "
+                          f"directory {str(Path.cwd())!r})", source=source, field="learner.init_from",
+                          value=model, expected="an existing .npz model file")
+    check_model_header(sc, read_header(model), model, source)
 
 
 def scenario_to_dict(sc: Scenario) -> dict[str, Any]:

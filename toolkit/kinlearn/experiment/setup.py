@@ -9,9 +9,9 @@ from kinlearn.errors import ConfigError
 from kinlearn.experiment.samples import SampleBuilder
 from kinlearn.experiment.sources import AnalyticSource, JacobianSource, LearnedSource
 from kinlearn.kinematics import TaskKinematics
-from kinlearn.learning import Learner, create, load
+from kinlearn.learning import Learner, create, load, read_header
 from kinlearn.robots import Robot, from_urdf, load_robot
-from kinlearn.scenario import Scenario
+from kinlearn.scenario import Scenario, check_model_header, learner_params_error
 from kinlearn.tasks import TaskStream, test_set
 
 
@@ -61,8 +61,12 @@ def source_of(sc: Scenario, robot: Robot, n_task: int, seed: int,
     if sc.learner.init_from:
         learner = _saved_learner(sc, robot, n_task)
     else:
-        learner = create(sc.learner.name, robot.spec(n_task=n_task, seed=seed),
-                         **sc.learner.params)
+        try:
+            learner = create(sc.learner.name, robot.spec(n_task=n_task, seed=seed),
+                             **sc.learner.params)
+        except ConfigError as exc:   # e.g. a parameter that does not fit this robot
+            raise learner_params_error(exc, sc.learner.params,
+                                       f"scenario {sc.name!r}" if sc.name else "") from None
     builder = SampleBuilder(robot.lower, robot.upper, sc.plant.dt,
                             learn_at_limits=sc.protocol.learn_at_limits,
                             min_error=sc.protocol.sample_min_error,
@@ -71,18 +75,19 @@ def source_of(sc: Scenario, robot: Robot, n_task: int, seed: int,
 
 
 def _saved_learner(sc: Scenario, robot: Robot, n_task: int) -> Learner:
-    """The model of ``learner.init_from``, checked against the scenario."""
+    """The model of ``learner.init_from``, checked against the scenario.
+
+    A relative path is relative to the current directory here (:func:`kinlearn.scenario.
+    load_scenario` has already resolved one written in a scenario file against its folder).
+    """
     path = sc.learner.init_from
     assert path
     if sc.learner.params:
         raise ConfigError(f"learner.init_from={path!r} restores the model's own params; "
                           f"learner.params must be empty, got {sorted(sc.learner.params)}",
                           field="learner.params", value=sc.learner.params, expected="{}")
+    check_model_header(sc, read_header(path), path)
     learner = load(path)
-    if learner.name != sc.learner.name:
-        raise ConfigError(f"{path}: a model of plugin {learner.name!r}, but learner.name is "
-                          f"{sc.learner.name!r}", source=str(path), field="learner.name",
-                          value=sc.learner.name, expected=learner.name)
     if (learner.spec.n_joints, learner.spec.n_task) != (robot.n_joints, n_task):
         raise ConfigError(f"{path}: a model of {learner.spec.n_joints} joints and "
                           f"{learner.spec.n_task} task dimensions; the scenario has "
