@@ -61,8 +61,11 @@ def test_retest_needs_saved_models(tmp_path):
     assert main(["run", "arm7-cartesian-analytic", "--runs", "1", "--out", str(out), *FAST]) == 0
     with pytest.raises(ConfigError, match="no runs/NNN/model.npz"):
         retest(out, [1])
-    with pytest.raises(ConfigError, match="not a kinlearn results folder"):
+    with pytest.raises(ConfigError, match="results folder not found"):
         retest(tmp_path / "nothing", [1])
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(ConfigError, match="not a kinlearn results folder"):
+        retest(tmp_path / "empty", [1])
 
 
 def test_negative_train_steps_is_an_error():

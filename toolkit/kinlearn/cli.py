@@ -10,6 +10,46 @@ from collections.abc import Sequence
 from kinlearn.errors import KinlearnError
 
 
+class _Formatter(argparse.HelpFormatter):
+    """Help that shows each option's default, unless it has none or the help names it."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        default = action.default
+        if ("default" in text or default in (None, False, [], argparse.SUPPRESS)
+                or not action.option_strings):
+            return text
+        return f"{text} (default: %(default)s)"
+
+
+def _count(text: str) -> int:
+    """A positive integer (runs, workers, repeats, samples, ...)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {value}")
+    return value
+
+
+def _seed(text: str) -> int:
+    """A non-negative integer seed or index."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {value}")
+    return value
+
+
+# Options of the benchmarks that count something: each must be >= 1 (checked after parsing,
+# so that every benchmark module keeps declaring its own options).
+_BENCH_COUNTS = ("repeats", "runs", "iterations", "ticks", "samples", "train_steps", "renders",
+                 "test_points", "eval_every", "n")
+
+
 def _cmd_learners(args: argparse.Namespace) -> int:
     from kinlearn.learning import discover
 
@@ -31,6 +71,17 @@ def _cmd_robots(args: argparse.Namespace) -> int:
         rows.append((name, str(r.n_joints), r.ee_frame + (f" in {r.ref_frame}" if r.ref_frame
                                                           else ""), r.summary))
     _table(["name", "joints", "end effector", "summary"], rows)
+    return 0
+
+
+def _cmd_scenarios(args: argparse.Namespace) -> int:
+    from kinlearn.scenario import read_yaml, scenarios_dir
+
+    rows = []
+    for path in sorted(scenarios_dir().glob("*.yaml")):
+        name, raw = path.stem, read_yaml(path)
+        rows.append((name, str(raw.get("description", "")).split(". ")[0][:90]))
+    _table(["name", "description"], rows)
     return 0
 
 
@@ -88,6 +139,11 @@ def _cmd_report(args: argparse.Namespace) -> int:
 def _cmd_bench(args: argparse.Namespace) -> int:
     from kinlearn.bench.common import write_json
 
+    for name in _BENCH_COUNTS:
+        value = getattr(args, name, None)
+        if isinstance(value, int) and not isinstance(value, bool) and value < 1:
+            raise KinlearnError(f"kinlearn bench {args.bench}: --{name.replace('_', '-')} must "
+                                f"be a positive integer, got {value}")
     result = args.bench_module.run(args)
     write_json(result, args.json)
     return 0
@@ -102,16 +158,22 @@ def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> None:
         print("  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip())
 
 
-def _add_run_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--runs", type=int, help="independent runs (overrides the scenario)")
-    p.add_argument("--seed", type=int, help="base seed (run i uses seed + i)")
-    p.add_argument("--out", help="results folder (default: results/<scenario name>)")
+def _add_run_options(p: argparse.ArgumentParser, out_default: str) -> None:
+    p.add_argument("--runs", type=_count, help="independent runs (default: the scenario's)")
+    p.add_argument("--seed", type=_seed, help="base seed, run i uses seed + i (default: the "
+                                              "scenario's)")
+    p.add_argument("--out", help=f"results folder (default: {out_default})")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a scenario field, e.g. --set protocol.train_steps=20000")
-    p.add_argument("--backend", choices=["local", "ray"], default="local")
-    p.add_argument("--workers", type=int, default=1, help="parallel worker processes")
+                   help="override a scenario field, e.g. --set protocol.train_steps=20000 "
+                        "(quote values with spaces: --set 'learner.params={grid: 5}')")
+    p.add_argument("--backend", choices=["local", "ray"], default="local",
+                   help="where runs execute: local worker processes, or a Ray cluster "
+                        "(needs `pip install ray`)")
+    p.add_argument("--workers", type=_count, default=None,
+                   help="parallel worker processes (default: 1 for run, 2 for demo)")
     p.add_argument("--engine", choices=["direct", "drake"], default=None,
-                   help="run the loop directly (fast) or through the Drake diagram")
+                   help="run the loop directly (fast) or through the Drake diagram; the same "
+                        "numbers either way (default: the scenario's `engine`, direct)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
@@ -120,31 +182,39 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="kinlearn", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
 
-    p = sub.add_parser("run", help="run a scenario (learn-and-test protocol)")
-    p.add_argument("scenario", help="a scenario YAML path or the name of a shipped scenario")
-    _add_run_options(p)
+    p = sub.add_parser("run", help="run a scenario (learn-and-test protocol)",
+                       formatter_class=_Formatter)
+    p.add_argument("scenario", help="a scenario YAML path or the name of a shipped scenario "
+                                    "(`kinlearn scenarios` lists them)")
+    _add_run_options(p, "results/<scenario name>")
     p.set_defaults(func=_cmd_run)
 
-    p = sub.add_parser("demo", help="a short default scenario that prints a results table")
-    _add_run_options(p)
+    p = sub.add_parser("demo", help="short versions of the arm7 scenarios and a results table",
+                       formatter_class=_Formatter)
+    _add_run_options(p, "results/demo/<scenario name>")
     p.set_defaults(func=_cmd_demo)
 
     sub.add_parser("learners", help="installed learner plugins").set_defaults(func=_cmd_learners)
     sub.add_parser("robots", help="the robot catalog").set_defaults(func=_cmd_robots)
+    sub.add_parser("scenarios", help="the shipped scenarios").set_defaults(func=_cmd_scenarios)
 
-    p = sub.add_parser("validate", help="a saved model's Jacobian against Pinocchio")
+    p = sub.add_parser("validate", help="a saved model's Jacobian against Pinocchio",
+                       formatter_class=_Formatter)
     p.add_argument("model", help="model .npz file")
     p.add_argument("--robot", help="robot name (default: from the model's header)")
     p.add_argument("--task-space", help="cartesian | egocentric (default: from the header)")
-    p.add_argument("--samples", type=int, default=1000)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--samples", type=_count, default=1000,
+                   help="random test postures, uniform in the joint box shrunk by 10 %% per side")
+    p.add_argument("--seed", type=_seed, default=0, help="seed of the test postures")
     p.set_defaults(func=_cmd_validate)
 
-    p = sub.add_parser("retest", help="test a results folder's saved models on other test sets")
+    p = sub.add_parser("retest", help="test a results folder's saved models on other test sets",
+                       formatter_class=_Formatter)
     p.add_argument("results", help="results folder written by `kinlearn run`")
-    p.add_argument("--test-seed", type=int, action="append",
+    p.add_argument("--test-seed", type=_seed, action="append",
                    help="seed of a test set (repeatable; default: 424242, the protocol's)")
-    p.add_argument("--run", type=int, action="append", help="run index (repeatable; default: all)")
+    p.add_argument("--run", type=_seed, action="append",
+                   help="run index (repeatable; default: all)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scenario field for the test, e.g. "
                         "--set controller.secondary_gain=0.1")
@@ -164,11 +234,15 @@ def build_parser() -> argparse.ArgumentParser:
         try:
             mod = importlib.import_module(modname)
         except ImportError as exc:
-            bp = bsub.add_parser(kind, help=f"unavailable: {exc}")
+            bp = bsub.add_parser(kind, help=f"unavailable: {exc}", formatter_class=_Formatter)
             bp.set_defaults(func=lambda a, e=exc: _unavailable(e))
             continue
-        bp = bsub.add_parser(kind, help=(mod.__doc__ or "").strip().splitlines()[0])
+        bp = bsub.add_parser(kind, help=(mod.__doc__ or "").strip().splitlines()[0],
+                             formatter_class=_Formatter)
         mod.add_arguments(bp)
+        for action in bp._actions:   # options a benchmark left without help still show a default
+            if action.help is None and action.option_strings and action.default is not None:
+                action.help = "default: %(default)s"
         bp.add_argument("--json", help="also write the result to this JSON file")
         bp.set_defaults(func=_cmd_bench, bench_module=mod)
     return parser
@@ -187,6 +261,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except KinlearnError as exc:
         print(f"kinlearn: error: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:   # the reader of our output went away (`kinlearn ... | head`)
+        return 0
+    except OSError as exc:   # a file or folder the command could not read or write
+        where = f": {exc.filename}" if exc.filename else ""
+        print(f"kinlearn: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("kinlearn: interrupted", file=sys.stderr)

@@ -37,6 +37,10 @@ class PluginLoadError(KinlearnError):
     """A learner plugin could not be imported or is malformed."""
 
 
+class PluginError(KinlearnError, ValueError):
+    """A plugin's learner broke the plugin API at run time (e.g. a Jacobian of the wrong shape)."""
+
+
 class ModelFileError(KinlearnError, ValueError):
     """A saved model file is corrupt, truncated or not a kinlearn model."""
 

@@ -10,7 +10,7 @@ import numpy as np
 from kinlearn.errors import ConfigError
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.learning import load, read_header
-from kinlearn.robots import load_robot
+from kinlearn.robots import from_urdf, load_robot
 from kinlearn.testing.streams import relative_error
 
 
@@ -22,9 +22,12 @@ def validate_model(path: str | Path, *, robot: str | None = None, task_space: st
         path: the ``.npz`` model (from ``kinlearn run`` or :func:`kinlearn.learning.save`).
         robot: robot name; default: the one recorded in the model's header.
         task_space: ``cartesian`` or ``egocentric``; default: from the header.
-        n: number of random configurations.
+        n: number of random configurations (> 0).
         seed: their seed.
     """
+    if n < 1:
+        raise ConfigError(f"--samples must be a positive number of test postures, got {n}",
+                          source="<command line>", field="--samples", value=n, expected="> 0")
     header = read_header(path)
     extra = header.get("extra", {})
     robot_name = robot or extra.get("robot")
@@ -32,7 +35,16 @@ def validate_model(path: str | Path, *, robot: str | None = None, task_space: st
         raise ConfigError(f"{path}: the header names no robot; pass --robot", source=str(path),
                           field="robot", expected="a catalog robot name")
     kind = task_space or extra.get("task_space", "cartesian")
-    r = load_robot(robot_name)
+    if robot is None and extra.get("joints") and extra.get("ee_frame"):   # a URDF run's chain
+        r = from_urdf(robot_name, joints=extra["joints"], ee_frame=extra["ee_frame"])
+    else:
+        r = load_robot(robot_name)
+    for key, given in (("robot", robot), ("task_space", task_space)):
+        recorded = extra.get(key)
+        if given is not None and recorded is not None and given != recorded:
+            raise ConfigError(f"{path}: the model was learned for {key} {recorded!r}, not "
+                              f"{given!r}", source=str(path), field=key, value=given,
+                              expected=str(recorded))
     tk = TaskKinematics.of(r, kind, tuple(extra["viewpoint"]) if "viewpoint" in extra else None)
     model = load(path)
     if model.spec.n_joints != r.n_joints:
@@ -45,7 +57,7 @@ def validate_model(path: str | Path, *, robot: str | None = None, task_space: st
     errs = np.array([relative_error(model.jacobian(q), tk.jacobian(q))
                      for q in rng.uniform(*inner, size=(n, r.n_joints))])
     return {"model": str(path), "learner": header["plugin"], "robot": robot_name,
-            "task_space": kind, "n_rfs": model.n_rfs, "samples": n,
+            "task_space": kind, "n_rfs": model.n_rfs, "test_postures": n,
             "jac_err_mean": float(errs.mean()), "jac_err_median": float(np.median(errs)),
             "jac_err_q90": float(np.percentile(errs, 90)),
             "region": "joint box shrunk by 10% per side (where tasks are generated)"}

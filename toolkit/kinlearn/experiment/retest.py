@@ -49,12 +49,22 @@ def retest(results: str | Path, test_seeds: Sequence[int], *,
         jac_err}], "median_by_test_seed": {seed: {metric: median over runs}}}``.
     """
     folder = Path(results)
+    if not folder.is_dir():
+        raise ConfigError(f"{folder}: results folder not found", source=str(folder),
+                          field="results", value=str(folder),
+                          expected="a folder written by `kinlearn run`")
     scenario_file = folder / "scenario.yaml"
     if not scenario_file.is_file():
         raise ConfigError(f"{folder}: no scenario.yaml; not a kinlearn results folder",
                           source=str(folder), field="scenario.yaml")
+    load_scenario(str(scenario_file))   # a broken scenario.yaml is reported as such
     models = saved_models(folder)
     if runs is not None:
+        missing = sorted(set(runs) - {i for i, _ in models})
+        if missing:
+            raise ConfigError(f"{folder}: no saved model for run(s) {missing} (runs with a "
+                              f"model: {[i for i, _ in models]})", source=str(folder),
+                              field="--run", value=missing[0])
         models = [(i, p) for i, p in models if i in set(runs)]
     rows: list[dict[str, Any]] = []
     for index, model in models:

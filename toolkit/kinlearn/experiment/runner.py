@@ -50,8 +50,12 @@ def execute_run(sc_dict: dict[str, Any], index: int, out: str, queue: Any = None
     write_curve(folder / "curve.csv", res.curve)
     learner = getattr(res.parts.source, "learner", None)
     if learner is not None:
+        robot: dict[str, Any] = {"robot": sc.robot.name}
+        if sc.robot.urdf:   # a URDF of the user's: the header names its chain, not a catalog robot
+            robot = {"robot": str(Path(sc.robot.urdf).resolve()),
+                     "joints": list(sc.robot.joints or []), "ee_frame": sc.robot.ee_frame}
         save(learner, folder / "model.npz", extra={
-            "robot": sc.robot.name, "task_space": sc.task_space.kind,
+            **robot, "task_space": sc.task_space.kind,
             "viewpoint": list(sc.task_space.viewpoint), "scenario": sc.name, "seed": seed})
     result = {"seed": seed, "index": index, "final": res.final, "wall_s": wall,
               "control_steps": res.control_steps, "controller_stats": res.stats}
@@ -73,9 +77,17 @@ class _Progress:
 
     def update(self, index: int, row: dict[str, Any]) -> None:
         if self.bar is not None:
-            self.bar.update(1)
             self.bar.set_postfix(run=index, step=row["train_step"], gr=f"{row['gr']:.0f}",
                                  ae=f"{row['ae_deg']:.1f}", refresh=False)
+            self.bar.update(1)
+
+    def run_done(self, index: int, phases: int, final: dict[str, Any]) -> None:
+        """A whole run finished without per-phase reports (the Ray backend)."""
+        if self.bar is not None:
+            self.bar.set_postfix(run=index, step=final.get("train_step"),
+                                 gr=f"{final.get('gr', 0):.0f}",
+                                 ae=f"{final.get('ae_deg', 0):.1f}", refresh=False)
+            self.bar.update(phases)
 
     def close(self) -> None:
         if self.bar is not None:
@@ -83,21 +95,39 @@ class _Progress:
 
 
 def run_scenario(sc: Scenario, out: Path, *, workers: int = 1, progress: bool = True,
-                 ) -> dict[str, Any]:
+                 backend: str = "local") -> dict[str, Any]:
     """Run every not yet completed run of ``sc`` into ``out``; return the summary.
 
     Completed runs (``runs/NNN/result.json``) are skipped, so running again resumes. On Ctrl-C
-    the finished runs stay on disk and the summary covers them.
+    the finished runs stay on disk and the summary covers them. ``backend``: ``local`` (this
+    process, or ``workers`` worker processes) or ``ray`` (Ray tasks, one CPU each; a local Ray
+    instance with ``workers`` CPUs is started unless one is running or ``RAY_ADDRESS`` names a
+    cluster).
     """
+    if backend not in ("local", "ray"):
+        raise ConfigError(f"--backend {backend!r}: expected 'local' or 'ray'",
+                          source="<command line>", field="--backend", value=backend,
+                          expected="local | ray")
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out {out}: exists and is not a folder", source="<command line>",
+                          field="--out", value=str(out), expected="a folder (new or a results folder)")
     out.mkdir(parents=True, exist_ok=True)
     scenario_text = dump_scenario(sc)
     previous = out / "scenario.yaml"
-    if previous.is_file() and completed_runs(out) and not _same_experiment(previous, sc):
-        raise ConfigError(
-            f"{out}: holds completed runs of a different scenario; choose another --out or "
-            "delete the folder", source=str(previous), field="scenario")
+    if previous.is_file() and completed_runs(out):
+        differ = _differences(previous, sc)
+        if differ:
+            shown = "; ".join(f"{k}: {a!r} in the folder, {b!r} now" for k, a, b in differ[:5])
+            more = f" (and {len(differ) - 5} more)" if len(differ) > 5 else ""
+            raise ConfigError(
+                f"{out}: holds completed runs of a different scenario ({shown}{more}); choose "
+                "another --out or delete the folder", source=str(previous), field=differ[0][0])
     atomic_write_bytes(previous, scenario_text.encode())
-    done = completed_runs(out)
+    done = {i: r for i, r in completed_runs(out).items() if i < sc.runs}
+    extra = sorted(set(completed_runs(out)) - set(done))
+    if extra:
+        print(f"{out}: {len(extra)} completed run(s) beyond --runs {sc.runs} kept on disk, not "
+              "in this summary", file=sys.stderr)
     todo = [i for i in range(sc.runs) if i not in done]
     n_phases = -(-sc.protocol.train_steps // sc.protocol.test_every)
     bar = _Progress(len(todo) * n_phases, progress and bool(todo), sc.name)
@@ -107,7 +137,9 @@ def run_scenario(sc: Scenario, out: Path, *, workers: int = 1, progress: bool = 
     results = dict(done)
     interrupted = False
     try:
-        if workers <= 1 or len(todo) <= 1:
+        if backend == "ray" and todo:
+            results.update(_ray(sc_dict, todo, out, workers, bar, n_phases))
+        elif workers <= 1 or len(todo) <= 1:
             for i in todo:
                 results[i] = execute_run(sc_dict, i, str(out), _Direct(bar, i))
         else:
@@ -133,19 +165,30 @@ def run_scenario(sc: Scenario, out: Path, *, workers: int = 1, progress: bool = 
     return summary
 
 
-def _same_experiment(path: Path, sc: Scenario) -> bool:
-    """Whether the folder's scenario equals ``sc`` up to the number of runs.
+def _differences(path: Path, sc: Scenario) -> list[tuple[str, Any, Any]]:
+    """(dotted key, value in the folder, value in ``sc``) where the two experiments differ.
 
-    The old file is read through the schema, so a field added to kinlearn since (with its
-    default) does not make an experiment different.
+    The number of runs and the engine do not make a different experiment (the direct loop and
+    the Drake diagram give the same numbers). The old file is read through the schema, so a
+    field added to kinlearn since (with its default) does not either.
     """
     import yaml
 
     old = _as_dict(scenario_from_dict(yaml.safe_load(path.read_text()), source=str(path)))
     new = _as_dict(sc)
-    old.pop("runs", None)
-    new.pop("runs", None)
-    return bool(old == new)
+    for key in ("runs", "engine"):
+        old.pop(key, None)
+        new.pop(key, None)
+    return _diff(old, new, "")
+
+
+def _diff(a: Any, b: Any, prefix: str) -> list[tuple[str, Any, Any]]:
+    if isinstance(a, dict) and isinstance(b, dict):
+        out: list[tuple[str, Any, Any]] = []
+        for k in sorted(set(a) | set(b), key=str):
+            out += _diff(a.get(k), b.get(k), f"{prefix}{k}" if not prefix else f"{prefix}.{k}")
+        return out
+    return [] if a == b else [(prefix or "scenario", a, b)]
 
 
 class _Direct:
@@ -197,6 +240,37 @@ def _parallel(sc_dict: dict[str, Any], todo: list[int], out: Path, workers: int,
     return results
 
 
+def _ray(sc_dict: dict[str, Any], todo: list[int], out: Path, workers: int,
+         bar: _Progress, phases: int) -> dict[int, dict[str, Any]]:
+    """The runs as Ray tasks (each writes its own folder, as a worker process does)."""
+    try:
+        import ray
+    except ImportError as exc:
+        raise KinlearnError("--backend ray needs Ray: `python -m pip install ray` (or use "
+                            "--backend local --workers N)") from exc
+    if not ray.is_initialized():
+        if os.environ.get("RAY_ADDRESS"):
+            ray.init(log_to_driver=False)
+        else:
+            ray.init(num_cpus=max(1, workers), include_dashboard=False, log_to_driver=False)
+    task = ray.remote(num_cpus=1)(execute_run)
+    refs = {task.remote(sc_dict, i, str(out.resolve())): i for i in todo}
+    results: dict[int, dict[str, Any]] = {}
+    pending = list(refs)
+    try:
+        while pending:
+            ready, pending = ray.wait(pending, num_returns=1)
+            for ref in ready:
+                index = refs[ref]
+                results[index] = ray.get(ref)
+                bar.run_done(index, phases, results[index]["final"])
+    except KeyboardInterrupt:
+        for ref in pending:
+            ray.cancel(ref, force=True)
+        raise
+    return results
+
+
 def _as_dict(sc: Scenario) -> dict[str, Any]:
     from kinlearn.scenario import scenario_to_dict
 
@@ -233,12 +307,12 @@ def run_command(args: argparse.Namespace) -> int:
     """``kinlearn run SCENARIO``."""
     from kinlearn.scenario import find_scenario, read_yaml
 
-    if args.backend == "ray":
-        raise KinlearnError("--backend ray: Ray is not installed here; use --backend local "
-                            "with --workers N")
     raw = read_yaml(find_scenario(args.scenario))
     if raw.get("experiment") == "icub-visual-servoing":
         from kinlearn.icub.experiment import run as icub_run
+
+        if args.backend != "local":
+            raise KinlearnError(f"--backend {args.backend}: the iCub scenarios run locally only")
 
         overrides = parse_overrides(args.set)
         if args.runs is not None:
@@ -253,7 +327,8 @@ def run_command(args: argparse.Namespace) -> int:
     sc, out = _resolve(args, args.scenario)
     workers = args.workers if args.workers else 1
     try:
-        summary = run_scenario(sc, out, workers=workers, progress=not args.no_progress)
+        summary = run_scenario(sc, out, workers=workers, progress=not args.no_progress,
+                               backend=args.backend)
     except KeyboardInterrupt:
         return 130
     print_table(summary, f"{sc.name}: final offline metrics ({out})")
@@ -272,21 +347,28 @@ def demo_command(args: argparse.Namespace) -> int:
     base = Path(args.out) if args.out else Path("results") / "demo"
     installed = discover().plugins
     t0 = time.perf_counter()
+    sc = None
     for name in DEMO_SCENARIOS:
         overrides = {**DEMO_SETTINGS, **parse_overrides(args.set)}
         if args.runs is not None:
             overrides["runs"] = args.runs
+        if args.seed is not None:
+            overrides["seed"] = args.seed
         sc = load_scenario(name, overrides)
         if sc.learner.name != "analytic" and sc.learner.name not in installed:
             print(f"demo: skipping {name}: learner {sc.learner.name!r} is not installed",
                   file=sys.stderr)
             continue
-        summary = run_scenario(sc, base / name, workers=args.workers or min(2, os.cpu_count() or 1),
+        workers = args.workers if args.workers is not None else min(2, os.cpu_count() or 1)
+        summary = run_scenario(sc, base / name, workers=workers,
                                progress=not args.no_progress)
         rows.append((name, summary))
-    print(f"\nkinlearn demo: arm7, {DEMO_SETTINGS['protocol.train_steps']} training steps, "
-          f"test on 100 fixed tasks every {DEMO_SETTINGS['protocol.test_every']} steps, "
-          f"medians over {DEMO_SETTINGS['runs']} runs ({time.perf_counter() - t0:.0f} s)")
+    if sc is None:
+        return 0
+    p = sc.protocol
+    print(f"\nkinlearn demo: arm7, {p.train_steps} training steps, test on {p.test_tasks} "
+          f"fixed tasks every {p.test_every} steps, medians over {sc.runs} run(s) from seed "
+          f"{sc.seed} ({time.perf_counter() - t0:.0f} s)")
     print(f"{'scenario':<28} {'GR %':>7} {'PE %':>7} {'AE deg':>7} {'steps':>7} {'RFs':>6} "
           f"{'jac_err':>8}")
     for name, s in rows:

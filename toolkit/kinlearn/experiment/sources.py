@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import Any, Protocol
 
+from kinlearn.errors import KinlearnError
 from kinlearn.experiment.samples import SampleBuilder
 from kinlearn.learning.model import Learner
 from kinlearn.learning.types import FloatArray
@@ -53,6 +54,7 @@ class LearnedSource:
     def __init__(self, learner: Learner, builder: SampleBuilder) -> None:
         self.learner = learner
         self.builder = builder
+        self.learned = 0             # samples handed to the learner
         self._J: FloatArray | None = None
 
     def jacobian(self, q: FloatArray, J_true: FloatArray) -> FloatArray:
@@ -72,6 +74,7 @@ class LearnedSource:
         sample = self.builder.push(q, x, self._J)
         if sample is not None:
             self.learner.learn(sample)
+            self.learned += 1
 
     def reset(self) -> None:
         """Break the chain of consecutive steps."""
@@ -81,3 +84,22 @@ class LearnedSource:
     def n_rfs(self) -> int:
         """The learner's receptive fields."""
         return self.learner.n_rfs
+
+
+def require_samples(source: object, row: dict[str, Any], n_joints: int, n_task: int,
+                    controller: str) -> None:
+    """Stop a run whose learner got no sample in its first training phase.
+
+    With an untrained Jacobian (J = 0) the arm moves only through the secondary constraint in
+    J's nullspace; if it never moves, nothing is ever learned and every further phase would be
+    wasted. Call after each test phase (``row`` is the curve row just finished).
+    """
+    if not isinstance(source, LearnedSource) or source.learned or row["train_step"] == 0:
+        return
+    why = ""
+    if controller == "svd" and n_joints <= n_task:
+        why = (f" With J = 0 the svd controller moves the arm only in J's nullspace, and an arm "
+               f"of {n_joints} joints in a {n_task}-D task space has none: use "
+               "controller.kind=qp (its joint-centre term moves the arm from the start).")
+    raise KinlearnError(f"the learner got no training sample in the first {row['train_step']} "
+                        f"training steps: the arm never moved.{why}")

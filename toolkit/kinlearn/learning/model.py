@@ -66,7 +66,15 @@ class Learner:
         q = np.asarray(q, dtype=np.float64).reshape(-1)
         if q.shape[0] != self.spec.n_joints:
             raise ValueError(f"q has {q.shape[0]} entries, expected {self.spec.n_joints}")
-        return self.impl.jacobian(q)
+        J = self.impl.jacobian(q)
+        shape = (self.spec.n_task, self.spec.n_joints)
+        if getattr(J, "shape", None) != shape:
+            from kinlearn.errors import PluginError
+
+            raise PluginError(f"learner {self.name!r}: jacobian(q) returned shape "
+                              f"{getattr(J, 'shape', type(J).__name__)}, expected {shape} "
+                              "(n_task, n_joints)")
+        return J
 
     @property
     def n_rfs(self) -> int:

@@ -1,0 +1,143 @@
+"""The command line's error paths: a clear one-line error (exit code 2), never a traceback."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from kinlearn.cli import main
+from kinlearn.errors import PluginError
+from kinlearn.learning import create
+
+FAST = ["--set", "protocol.train_steps=200", "--set", "protocol.test_every=200",
+        "--set", "protocol.test_tasks=5", "--no-progress"]
+
+
+@pytest.fixture(scope="module")
+def two_runs(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cli") / "lin"
+    assert main(["run", "arm7-cartesian-linear", "--runs", "2", "--out", str(out), *FAST]) == 0
+    return out
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["run", "arm7-cartesian-linear", "--seed", "-1"], "--seed: expected an integer >= 0"),
+    (["run", "arm7-cartesian-linear", "--runs", "0"], "--runs: expected a positive integer"),
+    (["run", "arm7-cartesian-linear", "--workers", "two"], "--workers: expected a positive"),
+    (["validate", "m.npz", "--samples", "0"], "--samples: expected a positive integer"),
+    (["retest", "somewhere", "--test-seed", "-3"], "--test-seed: expected an integer >= 0"),
+])
+def test_bad_numbers_are_rejected_by_the_parser(argv, message, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    assert exc.value.code == 2
+    assert message in capsys.readouterr().err
+
+
+def test_bench_counts_must_be_positive(capsys):
+    assert main(["bench", "learner", "linear", "--repeats", "0"]) == 2
+    assert "--repeats must be a positive integer, got 0" in capsys.readouterr().err
+
+
+def test_out_must_be_a_folder(tmp_path, capsys):
+    f = tmp_path / "afile"
+    f.write_text("x")
+    assert main(["run", "arm7-cartesian-linear", "--out", str(f), *FAST]) == 2
+    err = capsys.readouterr().err
+    assert "--out" in err and "not a folder" in err and "Traceback" not in err
+
+
+def test_unwritable_out_is_an_error_not_a_traceback(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    assert main(["run", "arm7-cartesian-linear", "--out", str(blocker / "sub"), *FAST]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("kinlearn: error:") and str(blocker) in err
+
+
+def test_reused_folder_names_what_differs_and_accepts_another_engine(two_runs, capsys):
+    assert main(["run", "arm7-cartesian-linear", "--runs", "2", "--out", str(two_runs),
+                 *FAST, "--set", "protocol.goal_threshold=0.02"]) == 2
+    err = capsys.readouterr().err
+    assert "different scenario" in err and "protocol.goal_threshold: 0.03 in the folder, 0.02" in err
+    # the engine does not make another experiment (same numbers): nothing is rerun
+    assert main(["run", "arm7-cartesian-linear", "--runs", "2", "--out", str(two_runs),
+                 "--engine", "drake", *FAST]) == 0
+
+
+def test_fewer_runs_than_the_folder_holds_summarize_the_first(two_runs, capsys):
+    assert main(["run", "arm7-cartesian-linear", "--runs", "1", "--out", str(two_runs),
+                 *FAST]) == 0
+    assert "beyond --runs 1 kept on disk" in capsys.readouterr().err
+    assert len(json.loads((two_runs / "summary.json").read_text())["runs"]) == 1
+    assert main(["run", "arm7-cartesian-linear", "--runs", "2", "--out", str(two_runs),
+                 *FAST]) == 0
+    assert len(json.loads((two_runs / "summary.json").read_text())["runs"]) == 2
+
+
+def test_retest_of_a_missing_run_or_folder(two_runs, tmp_path, capsys):
+    assert main(["retest", str(two_runs), "--run", "5"]) == 2
+    assert "no saved model for run(s) [5] (runs with a model: [0, 1])" in capsys.readouterr().err
+    assert main(["retest", str(tmp_path / "nope")]) == 2
+    assert "results folder not found" in capsys.readouterr().err
+
+
+def test_validate_refuses_another_robot_than_the_models(two_runs, capsys):
+    model = two_runs / "runs" / "000" / "model.npz"
+    assert main(["validate", str(model), "--samples", "20"]) == 0
+    assert "jac_err_mean" in capsys.readouterr().out
+    assert main(["validate", str(model), "--robot", "panda"]) == 2
+    assert "learned for robot 'arm7', not 'panda'" in capsys.readouterr().err
+
+
+def test_demo_reports_the_settings_it_ran(tmp_path, capsys):
+    assert main(["demo", "--runs", "1", "--seed", "7", "--out", str(tmp_path),
+                 "--set", "protocol.train_steps=100", "--set", "protocol.test_every=100",
+                 "--set", "protocol.test_tasks=5", "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    assert "100 training steps, test on 5 fixed tasks every 100 steps, medians over 1 run(s) " \
+           "from seed 7" in out
+    summary = json.loads((tmp_path / "arm7-cartesian-linear" / "summary.json").read_text())
+    assert [r["seed"] for r in summary["runs"]] == [7]
+
+
+def test_scenarios_command_lists_the_shipped_scenarios(capsys):
+    assert main(["scenarios"]) == 0
+    out = capsys.readouterr().out
+    for name in ("arm7-cartesian-rbfn", "arm7-egocentric-lwpr", "icub-visual-servoing-xcsf"):
+        assert name in out
+
+
+def test_a_plugin_jacobian_of_the_wrong_shape_is_a_plugin_error():
+    from kinlearn.robots import load_robot
+
+    learner = create("linear", load_robot("arm7").spec(n_task=3, seed=0))
+    learner.impl.jacobian = lambda q: np.zeros((7, 3))   # transposed, as a buggy plugin might
+    with pytest.raises(PluginError, match=r"returned shape \(7, 3\), expected \(3, 7\)"):
+        learner.jacobian(np.zeros(7))
+
+
+def test_ray_backend_gives_the_same_numbers(two_runs, tmp_path):
+    ray = pytest.importorskip("ray")
+    out = tmp_path / "ray"
+    try:
+        assert main(["run", "arm7-cartesian-linear", "--runs", "2", "--workers", "2",
+                     "--backend", "ray", "--out", str(out), *FAST]) == 0
+    finally:
+        ray.shutdown()
+    a = json.loads((out / "summary.json").read_text())
+    b = json.loads((two_runs / "summary.json").read_text())
+    assert a["runs"] == b["runs"][:2]
+
+
+def test_an_arm_that_never_moves_under_j_zero_stops_with_the_reason(tmp_path, capsys):
+    scenario = tmp_path / "planar.yaml"
+    scenario.write_text("robot: {name: planar2}\nlearner: {name: linear}\n")
+    args = ["run", str(scenario), "--set", "protocol.train_steps=300", "--set",
+            "protocol.test_every=300", "--set", "protocol.test_tasks=3", "--no-progress"]
+    assert main([*args, "--out", str(tmp_path / "svd")]) == 2
+    err = capsys.readouterr().err
+    assert "no training sample in the first 300 training steps" in err
+    assert "2 joints in a 3-D task space" in err and "controller.kind=qp" in err
+    assert main([*args, "--out", str(tmp_path / "qp"), "--set", "controller.kind=qp"]) == 0
