@@ -141,3 +141,23 @@ def test_an_arm_that_never_moves_under_j_zero_stops_with_the_reason(tmp_path, ca
     assert "no training sample in the first 300 training steps" in err
     assert "2 joints in a 3-D task space" in err and "controller.kind=qp" in err
     assert main([*args, "--out", str(tmp_path / "qp"), "--set", "controller.kind=qp"]) == 0
+
+
+def test_scenario_yaml_is_fully_resolved_and_resumable(tmp_path):
+    import dataclasses
+
+    import yaml
+    from kinlearn.learning import discover
+
+    out = tmp_path / "rbfn"
+    args = ["run", "arm7-cartesian-rbfn", "--runs", "1", "--out", str(out),
+            "--set", "controller.kind=qp", *FAST]
+    assert main(args) == 0
+    data = yaml.safe_load((out / "scenario.yaml").read_text())
+    fields = {f.name for f in dataclasses.fields(discover().get("rbfn").plugin.params)}
+    assert set(data["learner"]["params"]) == fields
+    assert data["learner"]["params"]["sigma"] == 0.25
+    assert data["controller"]["solver"] == "box"
+    before = (out / "runs" / "000" / "result.json").stat().st_mtime_ns
+    assert main(args) == 0      # the resolved file is the same experiment: the run is kept
+    assert (out / "runs" / "000" / "result.json").stat().st_mtime_ns == before

@@ -22,7 +22,7 @@ from kinlearn.experiment.results import (
     write_json,
 )
 from kinlearn.learning.persistence import atomic_write_bytes, save
-from kinlearn.scenario import Scenario, dump_scenario, load_scenario, scenario_from_dict
+from kinlearn.scenario import Scenario, load_scenario, scenario_from_dict
 
 
 def execute_run(sc_dict: dict[str, Any], index: int, out: str, queue: Any = None,
@@ -112,7 +112,7 @@ def run_scenario(sc: Scenario, out: Path, *, workers: int = 1, progress: bool = 
         raise ConfigError(f"--out {out}: exists and is not a folder", source="<command line>",
                           field="--out", value=str(out), expected="a folder (new or a results folder)")
     out.mkdir(parents=True, exist_ok=True)
-    scenario_text = dump_scenario(sc)
+    scenario_text = yaml_text(resolved(sc))
     previous = out / "scenario.yaml"
     if previous.is_file() and completed_runs(out):
         differ = _differences(previous, sc)
@@ -174,8 +174,8 @@ def _differences(path: Path, sc: Scenario) -> list[tuple[str, Any, Any]]:
     """
     import yaml
 
-    old = _as_dict(scenario_from_dict(yaml.safe_load(path.read_text()), source=str(path)))
-    new = _as_dict(sc)
+    old = resolved(scenario_from_dict(yaml.safe_load(path.read_text()), source=str(path)))
+    new = resolved(sc)
     for key in ("runs", "engine"):
         old.pop(key, None)
         new.pop(key, None)
@@ -269,6 +269,39 @@ def _ray(sc_dict: dict[str, Any], todo: list[int], out: Path, workers: int,
             ray.cancel(ref, force=True)
         raise
     return results
+
+
+def resolved(sc: Scenario) -> dict[str, Any]:
+    """The scenario as plain data with every default filled in, as OUT/scenario.yaml holds it.
+
+    Beyond the schema's own defaults: every parameter of the learner plugin (its params
+    dataclass; unless the model comes from ``learner.init_from``, whose saved params rule) and
+    the QP solver the controller will use.
+    """
+    import dataclasses
+
+    data = _as_dict(sc)
+    learner = data["learner"]
+    if learner["name"] != "analytic" and not learner.get("init_from"):
+        from kinlearn.learning import discover
+        from kinlearn.learning.params import build_params
+
+        info = discover().get(learner["name"])
+        params = build_params(info.plugin.params, dict(learner["params"] or {}),
+                              owner=f"learner {learner['name']!r}")
+        learner["params"] = dataclasses.asdict(params)
+    if data["controller"]["kind"] == "qp" and not data["controller"].get("solver"):
+        from kinlearn.control.qp_backends import DEFAULT_SOLVER
+
+        data["controller"]["solver"] = DEFAULT_SOLVER
+    return data
+
+
+def yaml_text(data: dict[str, Any]) -> str:
+    """YAML text of a resolved scenario (keys in the schema's order)."""
+    import yaml
+
+    return yaml.safe_dump(data, sort_keys=False)
 
 
 def _as_dict(sc: Scenario) -> dict[str, Any]:
