@@ -36,7 +36,7 @@ icub-left-arm-neck:
   ref_frame: head
   default: [-0.6, 0.5, 0.3, 1.2, -0.3, 0.0]
 panda:
-  summary: Franka Emika Panda, 7 joints, flange frame (example-robot-data)
+  summary: Franka Emika Panda, 7 joints, hand TCP (example-robot-data)
   urdf: erd:panda_description/urdf/panda.urdf
   root: panda_link0
   joints: [panda_joint1, panda_joint2, panda_joint3, panda_joint4, panda_joint5, panda_joint6, panda_joint7]

@@ -38,14 +38,17 @@ def make_figures(out: Path) -> list[Path]:
     figs.mkdir(exist_ok=True)
     written = []
     runs = summary["runs"]
-    fig, axes = plt.subplots(1, 4, figsize=(11, 3.2))
+    fig, axes = plt.subplots(1, 4, figsize=(11, 3.4))
     for ax, m in zip(axes, ("gr", "pe", "ae_deg", "steps")):
         vals = [r["final"][m] for r in runs]
         ax.boxplot(vals, whis=(0, 100))
         ax.set_title(LABELS[m], fontsize=9)
         ax.set_xticks([])
-    fig.suptitle(f"{name}: final offline performance over {len(runs)} runs (cf. thesis Fig. 8.5)",
-                 fontsize=10)
+        ax.tick_params(labelsize=8)
+    plural = "run" if len(runs) == 1 else "runs"
+    fig.suptitle(f"{name}: final offline performance over {len(runs)} {plural} "
+                 "(cf. thesis Fig. 8.5)", fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
     _save(fig, figs / "final_boxplots.png")
     plt.close(fig)
     written.append(figs / "final_boxplots.png")
@@ -65,7 +68,8 @@ def make_figures(out: Path) -> list[Path]:
             ax.set_xlabel("training steps [k]", fontsize=9)
             ax.grid(alpha=0.3)
         axes[0, 0].legend(fontsize=8)
-        fig.suptitle(f"{name}: offline test every phase, {len(curves)} runs (cf. thesis Fig. 8.7)",
+        fig.suptitle(f"{name}: offline test every phase, {len(curves)} "
+                     f"{'run' if len(curves) == 1 else 'runs'} (cf. thesis Fig. 8.7)",
                      fontsize=10)
         fig.tight_layout()
         _save(fig, figs / "learning_curves.png")
