@@ -216,6 +216,28 @@ def test_model_of_another_robot_or_viewpoint_is_rejected(tmp_path):
     assert "viewpoint [0.0, 0.0, 0.0]" in msg and exc.field == "task_space.viewpoint"
 
 
+def test_urdf_models_are_checked_on_their_chain(tmp_path):
+    robot = load_robot("planar2")
+    urdf = str(robot.urdf.resolve())
+    fields = {"robot.urdf": urdf, "robot.joints": list(robot.joints), "robot.ee_frame": "tip"}
+
+    def model(name, extra):
+        save(create("linear", robot.spec(n_task=3, seed=0)), tmp_path / name, extra=extra)
+        return str(tmp_path / name)
+
+    other = model("other.npz", {"robot": urdf, "joints": list(robot.joints), "ee_frame": "link2",
+                                "task_space": "cartesian"})
+    msg, exc, _ = _error(tmp_path, {**fields, "learner.init_from": other})
+    assert "ee_frame 'link2'" in msg and "robot.ee_frame = 'tip'" in msg
+    assert exc.field == "robot.ee_frame"
+    same = model("same.npz", {"robot": urdf, "joints": list(robot.joints), "ee_frame": "tip",
+                              "task_space": "cartesian"})
+    old = model("old.npz", {"robot": "arm7", "task_space": "cartesian"})  # header before URDFs
+    for m in (same, old):
+        sc = load_scenario(str(_write(tmp_path, {**fields, "learner.init_from": m}, "ok.yaml")))
+        assert parts_of(sc, 0).robot.n_joints == 2
+
+
 def test_matching_models_and_models_without_header_fields_are_accepted(tmp_path):
     for name, extra in (("full.npz", _extra("egocentric")), ("bare.npz", None)):
         model = _model(tmp_path / name, extra)

@@ -504,8 +504,8 @@ def check_model_header(sc: Scenario, header: dict[str, Any], model: str, source:
     """A saved model's header against the scenario that starts from it (``learner.init_from``).
 
     Checks the plugin and, where the header's ``extra`` records them (models of ``kinlearn
-    run``), the robot, the task space and the egocentric viewpoint. Models without those
-    fields are accepted.
+    run``), the robot (catalog name; for a URDF, its path, chain joints and end-effector frame),
+    the task space and the egocentric viewpoint. Models without those fields are accepted.
 
     Raises:
         ConfigError: naming the model file, the field and both values.
@@ -520,8 +520,14 @@ def check_model_header(sc: Scenario, header: dict[str, Any], model: str, source:
     extra = header.get("extra")
     if not isinstance(extra, dict):
         return
-    checks = [("robot", "robot.urdf" if sc.robot.urdf else "robot.name", _extra_robot(sc)),
-              ("task_space", "task_space.kind", sc.task_space.kind)]
+    checks: list[tuple[str, str, Any]] = [("task_space", "task_space.kind", sc.task_space.kind)]
+    if not sc.robot.urdf:
+        checks.insert(0, ("robot", "robot.name", sc.robot.name))
+    elif "joints" in extra:   # a URDF run's header: the URDF's path and its chain
+        checks[:0] = [("robot", "robot.urdf", _extra_robot(sc)),
+                      ("joints", "robot.joints", list(sc.robot.joints or [])),
+                      ("ee_frame", "robot.ee_frame", sc.robot.ee_frame)]
+    # (older headers of URDF runs recorded robot.name, which says nothing about the URDF)
     for name, key, ours in checks:
         theirs = extra.get(name)
         if theirs is not None and theirs != ours:
