@@ -298,3 +298,17 @@ def test_shipped_scenarios_pass_the_value_checks(path):
     sc = load_scenario(path)
     assert math.isfinite(sc.plant.dt) and sc.plant.kind == "kinematic"
     assert np.all(np.isfinite(sc.task_space.viewpoint))
+
+
+def test_a_key_given_twice_is_an_error(tmp_path):
+    f = tmp_path / "dup.yaml"
+    f.write_text("seed: 1\nprotocol: {train_steps: 100}\nseed: 2\n")
+    with pytest.raises(ConfigError, match=r"key 'seed' appears twice \(lines 1 and 3\)"):
+        load_scenario(str(f))
+
+
+def test_a_number_yaml_reads_as_text_gets_a_hint(tmp_path):
+    f = tmp_path / "e3.yaml"
+    f.write_text("protocol: {train_steps: 1e3}\n")
+    with pytest.raises(ConfigError, match=r"protocol.train_steps = '1e3'.*write the digits, 1000"):
+        load_scenario(str(f))

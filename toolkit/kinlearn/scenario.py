@@ -229,8 +229,15 @@ def _build(cls: type, data: Any, *, source: str, prefix: str) -> Any:
         if not ok:
             tname = getattr(tp, "__name__", None) if isinstance(tp, type) else None
             tname = tname or str(tp).replace("typing.", "")
-            raise ConfigError(f"{source}: {dotted} = {value!r} has the wrong type; expected {tname}",
-                              source=source, field=dotted, value=value, expected=tname)
+            hint = ""
+            if isinstance(value, str) and _looks_numeric(value):
+                number = float(value)
+                spelled = (f"the digits, {int(number)}" if tname == "int" and number.is_integer()
+                           else f"a decimal point and a signed exponent, {number:.6e}")
+                hint = f" (YAML reads {value!r} as text: write {spelled})"
+            raise ConfigError(f"{source}: {dotted} = {value!r} has the wrong type; expected "
+                              f"{tname}{hint}", source=source, field=dotted, value=value,
+                              expected=tname)
         if dotted in _CHOICES and coerced not in _CHOICES[dotted]:
             raise ConfigError(
                 f"{source}: {dotted} = {coerced!r}; expected one of {', '.join(_CHOICES[dotted])}",
@@ -268,10 +275,34 @@ def find_scenario(name_or_path: str) -> Path:
     raise UnknownNameError(f"unknown scenario {name_or_path!r}{hint} (shipped: {', '.join(names)})")
 
 
+def _looks_numeric(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """A safe loader that refuses a key given twice in one mapping (YAML keeps the last)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            line = key_node.start_mark.line + 1
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {key!r} appears twice (lines {seen[key]} and {line})",
+                    key_node.start_mark)
+            seen[key] = line
+        return super().construct_mapping(node, deep=deep)
+
+
 def read_yaml(path: Path) -> dict[str, Any]:
     """The raw mapping of a YAML scenario file (clear error if it is not one)."""
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+        data = yaml.load(path.read_text(encoding="utf-8"), Loader=_UniqueKeyLoader) or {}
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path}: not valid YAML: {exc}", source=str(path)) from exc
     if not isinstance(data, dict):
