@@ -16,7 +16,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
 from kinlearn.control import VelocityProfile, desired_velocity
 from kinlearn.experiment.protocol import ProtocolMachine
 from kinlearn.experiment.setup import parts_of

@@ -12,9 +12,8 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
-from linear_common import run_instrumented, save_json, say, scenario
-
 from kinlearn.cli_util import parse_overrides
+from linear_common import run_instrumented, save_json, say, scenario
 
 
 def window_stats(log, lower, upper, w: int = 1000):  # noqa: ANN001, ANN201
@@ -39,6 +38,7 @@ def window_stats(log, lower, upper, w: int = 1000):  # noqa: ANN001, ANN201
 
 
 def main() -> None:
+    """Run the script (usage in the module docstring)."""
     ap = argparse.ArgumentParser()
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--train", type=int, default=20000)

@@ -23,6 +23,7 @@ KEYS = (("gr", "GR %"), ("pe", "PE %"), ("ae_deg", "AE deg"), ("steps", "steps")
 
 
 def load(name: str):  # noqa: ANN201
+    """A saved result of the scripts (JSON), or None if it was not run."""
     p = DATA / f"{name}.json"
     return json.loads(p.read_text()) if p.exists() else None
 
@@ -50,6 +51,7 @@ def boxes(ax, runs, title: str) -> None:  # noqa: ANN001
 
 
 def fig_forget_boxes() -> None:
+    """Box plots of the forgetting variants."""
     q2, l1 = load("q2_final"), load("q2_l1")
     panels = []
     if l1:
@@ -69,6 +71,7 @@ def fig_forget_boxes() -> None:
 
 
 def fig_forget_P() -> None:
+    """The RLS gain's trace under forgetting."""
     q2 = load("q2_final")
     if not q2:
         return
@@ -103,6 +106,7 @@ def fig_forget_P() -> None:
 
 
 def fig_lambda() -> None:
+    """Online/offline goals reached against lambda."""
     rows = {}
     for tag in ("q2_screen", "q2_sym"):
         d = load(tag)
@@ -134,6 +138,7 @@ def fig_lambda() -> None:
 
 
 def fig_l1_drift() -> None:
+    """How the lambda = 1 Jacobian drifts during training."""
     sn, dr = load("snapshots_seed0"), load("drift_seed0")
     if not sn:
         return
@@ -168,6 +173,7 @@ def fig_l1_drift() -> None:
 
 
 def fig_l1_variants() -> None:
+    """The lambda = 1 controller/learner variants."""
     res = {}
     for tag in ("q1_variants", "q1_variants2"):
         d = load(tag)
@@ -198,6 +204,7 @@ def fig_l1_variants() -> None:
 
 
 def main() -> None:
+    """Run the script (usage in the module docstring)."""
     FIG.mkdir(parents=True, exist_ok=True)
     for f in (fig_forget_boxes, fig_forget_P, fig_lambda, fig_l1_drift, fig_l1_variants):
         f()

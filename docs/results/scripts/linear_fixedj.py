@@ -1,4 +1,4 @@
-"""Question 1, part A: how well does a *fixed* Jacobian reach, and what in the controller hurts?
+"""Question 1, part A: how well does a *fixed* Jacobian reach, what in the controller hurts.
 
 Evaluates constant Jacobians on the protocol's fixed test set (100 tasks, test_seed 424242,
 threshold 0.03 m, step limit 100, dt 0.05 s) with kinlearn.control.reach:
@@ -18,13 +18,12 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
-from linear_common import inner, run_instrumented, save_json, say, scenario
-
 from kinlearn.control import make_controller, reach
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.metrics import aggregate
 from kinlearn.robots import load_robot
 from kinlearn.tasks import test_set
+from linear_common import inner, run_instrumented, save_json, say, scenario
 
 
 def evaluate(tk, tasks, J, secondary, dq_max=None):  # noqa: ANN001, ANN201
@@ -36,6 +35,7 @@ def evaluate(tk, tasks, J, secondary, dq_max=None):  # noqa: ANN001, ANN201
 
 
 def main() -> None:
+    """Run the script (usage in the module docstring)."""
     ap = argparse.ArgumentParser()
     ap.add_argument("--train", type=int, default=20000)
     args = ap.parse_args()

@@ -18,9 +18,8 @@ import argparse
 import time
 
 import numpy as np
-from linear_common import run_instrumented, save_json, say, patch_symmetric, scenario, stable_learn
-
 from kinlearn.cli_util import parse_overrides
+from linear_common import patch_symmetric, run_instrumented, save_json, say, scenario, stable_learn
 
 
 def parse_variant(text: str) -> tuple[str, dict, float | None, dict]:
@@ -50,6 +49,7 @@ def online_summary(online: list[dict]) -> dict[str, float]:
 
 
 def main() -> None:
+    """Run the script (usage in the module docstring)."""
     ap = argparse.ArgumentParser()
     ap.add_argument("--variant", action="append", required=True)
     ap.add_argument("--seeds", nargs="+", type=int, default=[0])
@@ -101,7 +101,8 @@ def main() -> None:
                 f"AE {on['ae_deg']:5.1f} steps {on['steps']:5.1f} jerr {on['jac_err']:.2f} "
                 f"({on['tasks']} tasks) | OFFLINE GR {off['gr']:5.1f} PE {off['pe']:5.1f} "
                 f"AE {off['ae_deg']:5.1f} | trP med {run['trace_p_median']:.3g} max "
-                f"{run['trace_p_max']:.3g} min eig {run['p_min_eig_min']:.3g} | learned {run['learned_frac']:.2f} "
+                f"{run['trace_p_max']:.3g} min eig {run['p_min_eig_min']:.3g} | learned "
+                f"{run['learned_frac']:.2f} "
                 f"({run['wall_s']:.0f} s)")
         results[name] = {"overrides": ov, "dq_max": dq_max, "stabilizer": stab, "runs": runs}
         save_json(args.tag, results)

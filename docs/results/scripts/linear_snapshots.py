@@ -1,5 +1,6 @@
-"""Question 1, part D: how the lambda = 1 Jacobian moves during training, and how sensitive
-the offline test is to it.
+"""Question 1, part D: how the lambda = 1 Jacobian moves during training.
+
+And how sensitive the offline test is to it.
 
 One protocol run (seed 0, no test phases until the end); the learned J is copied every
 ``--every`` training steps. Each copy is then tested offline on the fixed test set with
@@ -16,12 +17,11 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
-from linear_common import run_instrumented, save_json, say, scenario
-
 from kinlearn.cli_util import parse_overrides
 from kinlearn.control import reach
 from kinlearn.experiment.setup import controller_of
 from kinlearn.metrics import aggregate
+from linear_common import run_instrumented, save_json, say, scenario
 
 
 def test_J(sc, parts, J, wrap=None):  # noqa: ANN001, ANN201
@@ -37,6 +37,7 @@ def test_J(sc, parts, J, wrap=None):  # noqa: ANN001, ANN201
 
 
 def main() -> None:
+    """Run the script (usage in the module docstring)."""
     ap = argparse.ArgumentParser()
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--train", type=int, default=20000)

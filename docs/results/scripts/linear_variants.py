@@ -26,10 +26,9 @@ import argparse
 import time
 
 import numpy as np
-from linear_common import run_instrumented, save_json, say, scenario
-
 from kinlearn.cli_util import parse_overrides
 from kinlearn.experiment.protocol import Command, ProtocolMachine
+from linear_common import run_instrumented, save_json, say, scenario
 
 
 class ResetEveryTask(ProtocolMachine):
@@ -68,6 +67,7 @@ VARIANTS = {
 
 
 def main() -> None:
+    """Run the script (usage in the module docstring)."""
     ap = argparse.ArgumentParser()
     ap.add_argument("--variants", nargs="+", default=["base"])
     ap.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
