@@ -29,4 +29,8 @@ def test_bench_diagram_reports_engines_framework_cost_and_overhead():
             drake["cpu_us_per_step"] - direct["cpu_us_per_step"])
         assert 0 < out[f"drake_framework_cpu_us_per_step/{name}"] < drake["cpu_us_per_step"]
     assert out["drake_overhead_cpu_us_per_step_4_trivial_systems"] > 0
+    costs = out["call_costs_cpu_us_per_step/arm7-cartesian-linear"]
+    assert set(costs["diagram_cores"]) == {"sensor", "jacobian", "controller", "supervisor"}
+    assert set(costs["direct_calls"]) == {"task_jacobian", "machine_observe"}
+    assert all(v > 0 for part in costs.values() for v in part.values())
     assert out["steps_per_s"] == out["engines"]["arm7-cartesian-linear/drake"]["steps_per_s"]

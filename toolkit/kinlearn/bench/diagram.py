@@ -107,6 +107,53 @@ def reaching_framework_cost(name: str, ticks: int) -> tuple[float, float]:
     return (time.perf_counter() - t0) / ticks, (time.process_time() - c0) / ticks
 
 
+def _timed(acc: dict[str, float], key: str, fn: Any) -> Any:
+    clock = time.process_time
+
+    def wrapped(*a: Any) -> Any:
+        t0 = clock()
+        out = fn(*a)
+        acc[key] = acc.get(key, 0.0) + clock() - t0
+        return out
+
+    return wrapped
+
+
+def call_costs(name: str, train_steps: int) -> dict[str, dict[str, float]]:
+    """CPU us per control step inside the same computations, in the diagram and in the loop.
+
+    In the diagram: each Python core's own computation (its ``calc``; no Drake evaluation
+    happens inside it). In the direct loop: Pinocchio's ``task_jacobian`` and the protocol
+    machine's ``observe``, the two calls that are also the bulk of the sensor's and the
+    supervisor's cores. The same code on the same arrays; a difference is the cost of running
+    between Drake's C++ steps (cold caches).
+    """
+    from kinlearn.diagrams import build_reaching, simulate, ticks_of
+    from kinlearn.experiment.engine import run_direct
+    from kinlearn.experiment.protocol import ProtocolMachine
+    from kinlearn.kinematics import TaskKinematics
+    from kinlearn.scenario import load_scenario
+
+    sc = load_scenario(name, {"protocol.train_steps": train_steps, "protocol.test_every": 1000})
+    rd = build_reaching(sc, 0)
+    inside: dict[str, float] = {}
+    for key in ("sensor", "jacobian", "controller", "supervisor"):
+        core = getattr(rd.systems[key], "core", None)
+        if core is not None and rd.systems[key] is not rd.systems["truth"]:
+            core._calc_fn = _timed(inside, key, core._calc_fn)
+    ticks = ticks_of(rd, simulate(rd))
+    loop: dict[str, float] = {}
+    saved = TaskKinematics.task_jacobian, ProtocolMachine.observe
+    TaskKinematics.task_jacobian = _timed(loop, "task_jacobian", saved[0])
+    ProtocolMachine.observe = _timed(loop, "machine_observe", saved[1])
+    try:
+        steps = run_direct(sc, 0).control_steps
+    finally:
+        TaskKinematics.task_jacobian, ProtocolMachine.observe = saved
+    return {"diagram_cores": {k: 1e6 * v / ticks for k, v in inside.items()},
+            "direct_calls": {k: 1e6 * v / steps for k, v in loop.items()}}
+
+
 def _time_engine(name: str, engine: str, train_steps: int
                  ) -> tuple[float, float, int, dict[str, Any]]:
     from kinlearn.diagrams import run_drake
@@ -162,6 +209,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
             1e6 * summarize([c for _, c in cost])["median"]
         out[f"drake_framework_us_per_step/{name}"] = 1e6 * summarize([w for w, _ in cost])["median"]
     if {"direct", "drake"} <= set(engines):
+        out["call_costs_cpu_us_per_step/arm7-cartesian-linear"] = call_costs(
+            "arm7-cartesian-linear", args.train_steps)
         for name in ("arm7-cartesian-analytic", "arm7-cartesian-linear"):
             d, p = out["engines"][f"{name}/drake"], out["engines"][f"{name}/direct"]
             d["overhead_vs_direct_us_per_step"] = d["us_per_step"] - p["us_per_step"]
