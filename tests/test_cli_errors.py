@@ -161,3 +161,10 @@ def test_scenario_yaml_is_fully_resolved_and_resumable(tmp_path):
     before = (out / "runs" / "000" / "result.json").stat().st_mtime_ns
     assert main(args) == 0      # the resolved file is the same experiment: the run is kept
     assert (out / "runs" / "000" / "result.json").stat().st_mtime_ns == before
+
+
+def test_a_choice_parameter_lists_its_choices(tmp_path, capsys):
+    assert main(["run", "arm7-cartesian-rbfn", "--set", "learner.params.model=cubic",
+                 "--out", str(tmp_path)]) == 2
+    assert "parameter 'model' = 'cubic' is not one of 'constant', 'linear'" in \
+        capsys.readouterr().err

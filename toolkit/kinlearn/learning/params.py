@@ -84,9 +84,14 @@ def build_params(params_type: type, values: dict[str, Any], *, owner: str) -> An
         tp = hints.get(key, Any)
         ok, coerced = _matches(value, tp)
         if not ok:
-            tname = getattr(tp, "__name__", str(tp))
+            if typing.get_origin(tp) is typing.Literal:
+                tname = "one of " + ", ".join(repr(v) for v in typing.get_args(tp))
+                what = f"is not {tname}"
+            else:
+                tname = getattr(tp, "__name__", None) or str(tp).replace("typing.", "")
+                what = f"has the wrong type: expected {tname}"
             raise ConfigError(
-                f"{owner}: parameter {key!r} = {value!r} has the wrong type: expected {tname}",
+                f"{owner}: parameter {key!r} = {value!r} {what}",
                 field=key, value=value, expected=tname,
             )
         clean[key] = coerced
