@@ -69,7 +69,7 @@ def make_figures(out: Path) -> list[Path]:
             ax.grid(alpha=0.3)
         axes[0, 0].legend(fontsize=8)
         fig.suptitle(f"{name}: offline test every phase, {len(curves)} "
-                     f"{'run' if len(curves) == 1 else 'runs'} (cf. thesis Fig. 8.7)",
+                     f"{'run' if len(curves) == 1 else 'runs'} (cf. thesis Fig. 8.7-8.9)",
                      fontsize=10)
         fig.tight_layout()
         _save(fig, figs / "learning_curves.png")
