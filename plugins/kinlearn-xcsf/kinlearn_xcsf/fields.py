@@ -289,6 +289,23 @@ def _window4(pop: Population, x: np.ndarray, s0: int, p0: int, size: int, lim: n
         flags[j] &= np.uint8(diag + off <= lim + tol * mag)
 
 
+@njit(cache=True, inline="always")
+def _window_flag(pq: np.ndarray, ct: np.ndarray, x: np.ndarray, s0: int, p0: int, g: int,
+                 j: int, lim: np.float32, tol: np.float32) -> np.uint8:
+    """The prefilter flag of RF j in one window of g < 4 inputs (any g; float32, a superset)."""
+    q = np.float32(0.0)
+    mag = np.float32(0.0)
+    p = p0
+    for u in range(g):
+        du = np.float32(x[s0 + u]) - ct[s0 + u, j]
+        for v in range(u, g):
+            t = pq[p, j] * du * (np.float32(x[s0 + v]) - ct[s0 + v, j])
+            q += t
+            mag += abs(t)
+            p += 1
+    return np.uint8(q <= lim + tol * mag)
+
+
 @njit(cache=True)
 def match(pop: Population, x: np.ndarray, out: np.ndarray) -> int:
     """Indices of all RFs whose ellipsoid contains x (d^2 <= 1) into ``out``; the count."""
@@ -314,17 +331,7 @@ def match(pop: Population, x: np.ndarray, out: np.ndarray) -> int:
                 _window4(pop, x, s0, p0, size, lim, tol)
                 continue
             for j in range(size):  # n < 4: small problems, a plain loop
-                q = np.float32(0.0)
-                mag = np.float32(0.0)
-                p = p0
-                for u in range(g):
-                    du = np.float32(x[s0 + u]) - ct[s0 + u, j]
-                    for v in range(u, g):
-                        t = pq[p, j] * du * (np.float32(x[s0 + v]) - ct[s0 + v, j])
-                        q += t
-                        mag += abs(t)
-                        p += 1
-                flags[j] &= np.uint8(q <= lim + tol * mag)
+                flags[j] &= _window_flag(pq, ct, x, s0, p0, g, j, lim, tol)
         # candidates in slot order; all-zero 8-byte words (most of them) are skipped
         words = flags.view(np.uint64)
         m = 0
@@ -417,17 +424,7 @@ def prefilter_one(pop: Population, x: np.ndarray, j: int) -> np.uint8:
             mag = diag + abs(t01) + abs(t02) + abs(t03) + abs(t12) + abs(t13) + abs(t23)
             flag &= np.uint8(diag + off <= lim + tol * mag)
             continue
-        q = np.float32(0.0)
-        mag = np.float32(0.0)
-        p = p0
-        for u in range(g):
-            du = np.float32(x[s0 + u]) - ct[s0 + u, j]
-            for v in range(u, g):
-                t = pq[p, j] * du * (np.float32(x[s0 + v]) - ct[s0 + v, j])
-                q += t
-                mag += abs(t)
-                p += 1
-        flag &= np.uint8(q <= lim + tol * mag)
+        flag &= _window_flag(pq, ct, x, s0, p0, g, j, lim, tol)
     return flag
 
 
