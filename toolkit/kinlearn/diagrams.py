@@ -26,7 +26,7 @@ from kinlearn.control.switched import SwitchedController
 from kinlearn.experiment.engine import RunResult
 from kinlearn.experiment.protocol import ProtocolMachine
 from kinlearn.experiment.setup import RunParts, parts_of
-from kinlearn.experiment.sources import LearnedSource, require_samples
+from kinlearn.experiment.sources import LearnedSource, checking_samples
 from kinlearn.scenario import Scenario
 from kinlearn.systems import (
     AnalyticJacobian,
@@ -75,14 +75,9 @@ def build_reaching(sc: Scenario, seed: int | None = None, *, log: bool = False,
     else:
         source = truth
     learned = getattr(source, "source", None)   # the LearnedJacobian's LearnedSource
-
-    def phase(row: dict[str, Any]) -> None:
-        require_samples(learned, row, n, m, sc.controller.kind)
-        if on_phase is not None:
-            on_phase(row)
-
     machine = ProtocolMachine(sc.protocol, dt, parts.test_tasks, iter(parts.training),
-                              lambda: source.n_rfs, phase)
+                              lambda: source.n_rfs,
+                              checking_samples(learned, on_phase, n, m, sc.controller.kind))
     sup = b.AddNamedSystem("supervisor", Supervisor(machine=machine, n=n, m=m, dt=dt))
     q0 = sup._cmd.reset  # the machine's first command resets to the first start posture
     plant = b.AddNamedSystem("plant", KinematicPlant(lower=robot.lower, upper=robot.upper,

@@ -496,15 +496,28 @@ def _check_learner(sc: Scenario, source: str) -> None:
                               f"{ln.params!r}", source=source, field="learner.params",
                               value=ln.params, expected="{}")
         return
-    if ln.name == "analytic":
-        return
+    learner_params(sc, source)
+
+
+def learner_params(sc: Scenario, source: str = "") -> Any:
+    """The learner plugin's params dataclass instance for ``learner.params`` (all defaults in).
+
+    None for the analytic source, for ``learner.init_from`` (the model's saved params rule) and
+    for a plugin that is not installed (kinlearn.learning.create says so when it is used).
+
+    Raises:
+        ConfigError: a bad parameter, naming the file and ``learner.params.<name>``.
+    """
+    ln = sc.learner
+    if ln.name == "analytic" or ln.init_from:
+        return None
     from kinlearn.learning import build_params, discover
 
     info = discover().plugins.get(ln.name)
-    if info is None:   # unknown or broken: kinlearn.learning.create says so when it is used
-        return
+    if info is None:
+        return None
     try:
-        build_params(info.plugin.params, ln.params, owner=f"learner {ln.name!r}")
+        return build_params(info.plugin.params, ln.params, owner=f"learner {ln.name!r}")
     except ConfigError as exc:
         raise learner_params_error(exc, ln.params, source) from None
 
@@ -526,9 +539,16 @@ def learner_params_error(exc: ConfigError, params: dict[str, Any], source: str) 
                        value=params.get(key, params) if key else params, expected=exc.expected)
 
 
-def _extra_robot(sc: Scenario) -> str:
-    """The robot as the runner records it in a model's header (catalog name or URDF path)."""
-    return str(Path(sc.robot.urdf).resolve()) if sc.robot.urdf else sc.robot.name
+def model_robot_fields(sc: Scenario) -> dict[str, Any]:
+    """The robot as ``kinlearn run`` records it in a model's header (``extra``).
+
+    A catalog robot: its name. A URDF of the user's: the URDF's absolute path, the chain
+    joints and the end-effector frame. :func:`check_model_header` compares these.
+    """
+    if sc.robot.urdf:
+        return {"robot": str(Path(sc.robot.urdf).resolve()),
+                "joints": list(sc.robot.joints or []), "ee_frame": sc.robot.ee_frame}
+    return {"robot": sc.robot.name}
 
 
 def check_model_header(sc: Scenario, header: dict[str, Any], model: str, source: str = "") -> None:
@@ -555,9 +575,10 @@ def check_model_header(sc: Scenario, header: dict[str, Any], model: str, source:
     if not sc.robot.urdf:
         checks.insert(0, ("robot", "robot.name", sc.robot.name))
     elif "joints" in extra:   # a URDF run's header: the URDF's path and its chain
-        checks[:0] = [("robot", "robot.urdf", _extra_robot(sc)),
-                      ("joints", "robot.joints", list(sc.robot.joints or [])),
-                      ("ee_frame", "robot.ee_frame", sc.robot.ee_frame)]
+        ours = model_robot_fields(sc)
+        checks[:0] = [("robot", "robot.urdf", ours["robot"]),
+                      ("joints", "robot.joints", ours["joints"]),
+                      ("ee_frame", "robot.ee_frame", ours["ee_frame"])]
     # (older headers of URDF runs recorded robot.name, which says nothing about the URDF)
     for name, key, ours in checks:
         theirs = extra.get(name)

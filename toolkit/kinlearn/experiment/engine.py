@@ -21,7 +21,7 @@ except ImportError:  # pragma: no cover - NumPy < 2
 from kinlearn.control import VelocityProfile, desired_velocity
 from kinlearn.experiment.protocol import ProtocolMachine
 from kinlearn.experiment.setup import RunParts, parts_of
-from kinlearn.experiment.sources import require_samples
+from kinlearn.experiment.sources import checking_samples
 from kinlearn.scenario import Scenario
 
 
@@ -54,13 +54,10 @@ def run_direct(sc: Scenario, seed: int,
     dt = sc.plant.dt
     lower, upper = robot.lower, robot.upper
     profile = VelocityProfile(v_max=sc.protocol.v_max, accel=sc.protocol.accel)
-    def phase(row: dict[str, Any]) -> None:
-        require_samples(source, row, robot.n_joints, tk.dim, sc.controller.kind)
-        if on_phase is not None:
-            on_phase(row)
-
     machine = ProtocolMachine(sc.protocol, dt, parts.test_tasks, iter(parts.training),
-                              lambda: source.n_rfs, phase)
+                              lambda: source.n_rfs,
+                              checking_samples(source, on_phase, robot.n_joints, tk.dim,
+                                               sc.controller.kind))
     steppers = {c: c.reach_stepper(profile, dt, lower, upper)   # SVD: one compiled call
                 for c in {id(ctrl): ctrl, id(test_ctrl): test_ctrl}.values()
                 if hasattr(c, "reach_stepper")}

@@ -22,7 +22,13 @@ from kinlearn.experiment.results import (
     write_json,
 )
 from kinlearn.learning.persistence import atomic_write_bytes, save
-from kinlearn.scenario import Scenario, load_scenario, scenario_from_dict
+from kinlearn.scenario import (
+    Scenario,
+    learner_params,
+    load_scenario,
+    model_robot_fields,
+    scenario_from_dict,
+)
 
 
 def execute_run(sc_dict: dict[str, Any], index: int, out: str, queue: Any = None,
@@ -50,12 +56,8 @@ def execute_run(sc_dict: dict[str, Any], index: int, out: str, queue: Any = None
     write_curve(folder / "curve.csv", res.curve)
     learner = getattr(res.parts.source, "learner", None)
     if learner is not None:
-        robot: dict[str, Any] = {"robot": sc.robot.name}
-        if sc.robot.urdf:   # a URDF of the user's: the header names its chain, not a catalog robot
-            robot = {"robot": str(Path(sc.robot.urdf).resolve()),
-                     "joints": list(sc.robot.joints or []), "ee_frame": sc.robot.ee_frame}
         save(learner, folder / "model.npz", extra={
-            **robot, "task_space": sc.task_space.kind,
+            **model_robot_fields(sc), "task_space": sc.task_space.kind,
             "viewpoint": list(sc.task_space.viewpoint), "scenario": sc.name, "seed": seed})
     result = {"seed": seed, "index": index, "final": res.final, "wall_s": wall,
               "control_steps": res.control_steps, "controller_stats": res.stats}
@@ -281,15 +283,9 @@ def resolved(sc: Scenario) -> dict[str, Any]:
     import dataclasses
 
     data = _as_dict(sc)
-    learner = data["learner"]
-    if learner["name"] != "analytic" and not learner.get("init_from"):
-        from kinlearn.learning import discover
-        from kinlearn.learning.params import build_params
-
-        info = discover().get(learner["name"])
-        params = build_params(info.plugin.params, dict(learner["params"] or {}),
-                              owner=f"learner {learner['name']!r}")
-        learner["params"] = dataclasses.asdict(params)
+    params = learner_params(sc)
+    if params is not None:
+        data["learner"]["params"] = dataclasses.asdict(params)
     if data["controller"]["kind"] == "qp" and not data["controller"].get("solver"):
         from kinlearn.control.qp_backends import DEFAULT_SOLVER
 

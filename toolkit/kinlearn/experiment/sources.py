@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any, Protocol
 
 from kinlearn.errors import KinlearnError
@@ -103,3 +104,15 @@ def require_samples(source: object, row: dict[str, Any], n_joints: int, n_task: 
                "controller.kind=qp (its joint-centre term moves the arm from the start).")
     raise KinlearnError(f"the learner got no training sample in the first {row['train_step']} "
                         f"training steps: the arm never moved.{why}")
+
+
+def checking_samples(source: object, on_phase: Callable[[dict[str, Any]], None] | None,
+                     n_joints: int, n_task: int, controller: str
+                     ) -> Callable[[dict[str, Any]], None]:
+    """The protocol machine's per-phase callback: :func:`require_samples`, then ``on_phase``."""
+    def phase(row: dict[str, Any]) -> None:
+        require_samples(source, row, n_joints, n_task, controller)
+        if on_phase is not None:
+            on_phase(row)
+
+    return phase
