@@ -230,8 +230,8 @@ def _build(cls: type, data: Any, *, source: str, prefix: str) -> Any:
             tname = getattr(tp, "__name__", None) if isinstance(tp, type) else None
             tname = tname or str(tp).replace("typing.", "")
             hint = ""
-            if isinstance(value, str) and _looks_numeric(value):
-                number = float(value)
+            number = _as_number(value)
+            if number is not None:
                 spelled = (f"the digits, {int(number)}" if tname == "int" and number.is_integer()
                            else f"a decimal point and a signed exponent, {number:.6e}")
                 hint = f" (YAML reads {value!r} as text: write {spelled})"
@@ -275,12 +275,14 @@ def find_scenario(name_or_path: str) -> Path:
     raise UnknownNameError(f"unknown scenario {name_or_path!r}{hint} (shipped: {', '.join(names)})")
 
 
-def _looks_numeric(text: str) -> bool:
+def _as_number(value: Any) -> float | None:
+    """The number a string spells (YAML 1.1 reads e.g. ``1e3`` as text), else None."""
+    if not isinstance(value, str):
+        return None
     try:
-        float(text)
+        return float(value)
     except ValueError:
-        return False
-    return True
+        return None
 
 
 class _UniqueKeyLoader(yaml.SafeLoader):
