@@ -55,7 +55,6 @@ class _PassThrough:
 
 def drake_overhead(ticks: int, dt: float = 0.05, n: int = 7) -> tuple[float, float]:
     """Wall and CPU seconds per tick of four trivial Python systems (plant + 3 pass-through)."""
-    from pydrake.systems.analysis import Simulator
     from pydrake.systems.framework import DiagramBuilder
 
     from kinlearn.systems import KinematicPlant
@@ -69,7 +68,14 @@ def drake_overhead(ticks: int, dt: float = 0.05, n: int = 7) -> tuple[float, flo
         b.Connect(prev, s.get_input_port())
         prev = s.get_output_port()
     b.Connect(prev, plant.GetInputPort("dq"))
-    sim = Simulator(b.Build())
+    return _seconds_per_tick(b.Build(), ticks, dt)
+
+
+def _seconds_per_tick(diagram: Any, ticks: int, dt: float) -> tuple[float, float]:
+    """Wall and CPU seconds per tick of simulating ``diagram`` for ``ticks`` periods ``dt``."""
+    from pydrake.systems.analysis import Simulator
+
+    sim = Simulator(diagram)
     sim.Initialize()
     t0, c0 = time.perf_counter(), time.process_time()
     sim.AdvanceTo(ticks * dt)
@@ -85,8 +91,6 @@ def reaching_framework_cost(name: str, ticks: int) -> tuple[float, float]:
     """
     from types import SimpleNamespace
 
-    from pydrake.systems.analysis import Simulator
-
     from kinlearn.diagrams import build_reaching
     from kinlearn.scenario import load_scenario
 
@@ -99,12 +103,7 @@ def reaching_framework_cost(name: str, ticks: int) -> tuple[float, float]:
     truth = rd.systems["truth"]
     truth._memo = SimpleNamespace(J_flat=np.zeros(truth.J_port.size()))
     truth._memo.at = lambda q, m=truth._memo: m
-    sim = Simulator(rd.diagram)
-    sim.Initialize()
-    dt = rd.systems["supervisor"].dt
-    t0, c0 = time.perf_counter(), time.process_time()
-    sim.AdvanceTo(ticks * dt)
-    return (time.perf_counter() - t0) / ticks, (time.process_time() - c0) / ticks
+    return _seconds_per_tick(rd.diagram, ticks, rd.systems["supervisor"].dt)
 
 
 def _timed(acc: dict[str, float], key: str, fn: Any) -> Any:
