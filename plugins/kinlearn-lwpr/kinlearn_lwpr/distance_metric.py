@@ -13,6 +13,12 @@ derivatives (Sutton 1992). The safety heuristics are those of the LWPR
 library: the transient multiplier (sum_e2 / E)^4 <= 1 damps the update while
 the leave-one-out error is not yet meaningful, a step larger than 0.1 max|M|
 is skipped and halves that rate, and the meta step is clipped.
+
+Beyond the library (param ``min_D``, off by default): nothing in the library
+stops D_ii -> 0 (the step limit only slows a shrinking M); where the output is
+about linear along an input the penalty term pulls D_ii to 0 and the RF becomes
+unbounded along it. :func:`bound_metric` projects M back onto D_ii >= bound_i
+after each step.
 """
 
 from __future__ import annotations
@@ -115,13 +121,71 @@ def _meta_step(metric: np.ndarray, d: int, k: int, t: int, dJdM: float, ddJdMdM:
 
 
 @helper
+def bound_metric(metric: np.ndarray, d: int, k: int, min_d: np.ndarray, diag_only: bool,
+                 n: int) -> bool:
+    """Enforce D_ii >= min_d[i] on the M of RF (d, k) by scaling columns of M.
+
+    D_ii = sum_{c <= i} M_ci^2 is the squared norm of column i of the upper-triangular
+    M; scaling that column by s_i = sqrt(min_d[i] / D_ii) where D_ii is below the bound
+    gives M S, D -> S D S (S = diag(s)): D_ii = min_d[i], the other diagonal elements
+    unchanged, D = M^T M still positive semi-definite, the correlations kept. With
+    ``diag_only`` this is M_ii = sqrt(min_d[i]) (sign kept). A zero column gets
+    M_ii = sqrt(min_d[i]). D itself is not recomputed here.
+
+    Returns:
+        True if M was changed.
+    """
+    changed = False
+    for i in range(n):
+        lo = min_d[i]
+        if lo <= 0.0:
+            continue
+        if diag_only:
+            m = metric[d, k, M_CHOL, i]
+            if m * m < lo:
+                r = math.sqrt(lo)
+                metric[d, k, M_CHOL, i] = -r if m < 0.0 else r
+                changed = True
+            continue
+        col = 0.0
+        for c in range(i + 1):
+            mci = metric[d, k, M_CHOL, tri(n, c, i)]
+            col += mci * mci
+        if col < lo:
+            if col > 0.0:
+                f = math.sqrt(lo / col)
+                for c in range(i + 1):
+                    metric[d, k, M_CHOL, tri(n, c, i)] *= f
+            else:
+                metric[d, k, M_CHOL, i] = math.sqrt(lo)
+            changed = True
+    return changed
+
+
+@helper
+def metric_from_cholesky(metric: np.ndarray, d: int, k: int, diag_only: bool, n: int) -> None:
+    """D = M^T M for RF (d, k) (only the diagonal with ``diag_only``)."""
+    if diag_only:
+        for i in range(n):
+            m = metric[d, k, M_CHOL, i]
+            metric[d, k, D_METRIC, i] = m * m
+        return
+    for i in range(n):
+        for j in range(i, n):
+            acc = 0.0
+            for c in range(i + 1):
+                acc += metric[d, k, M_CHOL, tri(n, c, i)] * metric[d, k, M_CHOL, tri(n, c, j)]
+            metric[d, k, D_METRIC, tri(n, i, j)] = acc
+
+
+@helper
 def update_distance_metric(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray,
                            scal: np.ndarray, d: int, k: int, w: float, dwdq: float,
                            ddwdqdq: float, e_cv: float, e: float, dx: np.ndarray,
                            penalty: float, meta: bool, meta_rate: float, diag_only: bool,
                            dwdM: np.ndarray, dJ2dM: np.ndarray, ddwdMdM: np.ndarray,
                            ddJ2dMdM: np.ndarray, ps: np.ndarray, deriv_ok: np.ndarray,
-                           n: int) -> float:
+                           min_d: np.ndarray, n: int) -> float:
     """One gradient step on the M of RF k of output d, after its regression update.
 
     Args:
@@ -147,6 +211,7 @@ def update_distance_metric(kern: np.ndarray, metric: np.ndarray, proj: np.ndarra
         ddJ2dMdM: scratch (T,).
         ps: scratch (n,).
         deriv_ok: scratch (n,).
+        min_d: lower bounds of D_ii, (>= n,) (0: none; see :func:`bound_metric`).
         n: the input dimension (a compile-time constant where
             :func:`kinlearn_lwpr.update.update_sample` specializes it).
 
@@ -222,17 +287,8 @@ def update_distance_metric(kern: np.ndarray, metric: np.ndarray, proj: np.ndarra
         else:
             metric[d, k, M_CHOL, t] -= step
 
-    if diag_only:
-        for i in range(n):
-            m = metric[d, k, M_CHOL, i]
-            metric[d, k, D_METRIC, i] = m * m
-    else:
-        for i in range(n):
-            for j in range(i, n):
-                acc = 0.0
-                for c in range(i + 1):
-                    acc += metric[d, k, M_CHOL, tri(n, c, i)] * metric[d, k, M_CHOL, tri(n, c, j)]
-                metric[d, k, D_METRIC, tri(n, i, j)] = acc
+    bound_metric(metric, d, k, min_d, diag_only, n)
+    metric_from_cholesky(metric, d, k, diag_only, n)
     for i in range(n):
         kern[d, K_DDIAG, i, k] = metric[d, k, D_METRIC, i]
 

@@ -39,8 +39,9 @@ class LwprJacobian:
         self.norm = Normalization.for_joints(spec.lower, spec.upper, spec.n_task,
                                              params.norm_in, params.norm_out,
                                              params.joint_units)
+        joint_range = self.norm.inputs(spec.upper) - self.norm.inputs(spec.lower)
         self.model = LwprModel(spec.n_joints, spec.n_task, params,
-                               centered=not self.first_order)
+                               centered=not self.first_order, input_range=joint_range)
 
     # learning -----------------------------------------------------------------------------
     def learn(self, sample: Sample) -> None:

@@ -76,11 +76,12 @@ N_REG = 5       # number of PLS projections in use
 SLOPE_OK = 6    # 1 while SLOPE matches the current model
 N_SCAL = 7
 
-# init: (N_INIT, T) -- packed metric of a new RF
+# init: (N_INIT, T) -- packed metric of a new RF, and the bounds of every RF's metric
 INIT_D = 0
 INIT_M = 1
 INIT_ALPHA = 2
-N_INIT = 3
+INIT_MIN_D = 3  # lower bounds of D_ii, one per input in the first n entries (0: none)
+N_INIT = 4
 
 # workspace (see kinlearn_lwpr.workspace): vectors (N_WV, n), one row each
 WV_DX = 0         # z - c

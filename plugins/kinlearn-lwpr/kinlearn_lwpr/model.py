@@ -48,8 +48,16 @@ def config_vector(params: LwprParams, centered: bool, n: int) -> FloatArray:
     return cfg
 
 
-def initial_metric(params: LwprParams, n: int) -> FloatArray:
-    """(N_INIT, T): packed D, its Cholesky factor M and the learning rates of a new RF."""
+def initial_metric(params: LwprParams, n: int, input_range: FloatArray | None = None
+                   ) -> FloatArray:
+    """(N_INIT, T): packed D, its Cholesky factor M and the learning rates of a new RF.
+
+    Row ``INIT_MIN_D`` holds the lower bounds of every RF's D_ii, min_D / r_i^2 with r_i
+    = ``input_range[i]`` (the range of input i in kernel units; None: 1), 0 for no bound.
+
+    Raises:
+        ConfigError: wrong-length init_D_diagonal, or an initial D_ii below its bound.
+    """
     from kinlearn.errors import ConfigError
 
     if params.init_D_diagonal:
@@ -64,6 +72,19 @@ def initial_metric(params: LwprParams, n: int) -> FloatArray:
     init[L.INIT_D, :n] = diag
     init[L.INIT_M, :n] = np.sqrt(diag)
     init[L.INIT_ALPHA] = params.init_alpha
+    if params.min_D > 0:
+        r = np.ones(n) if input_range is None else np.asarray(input_range, dtype=np.float64)
+        if r.shape != (n,) or not np.all(r > 0):
+            raise ConfigError(f"LWPR min_D needs {n} positive input ranges, got {r.tolist()}",
+                              field="min_D", value=params.min_D,
+                              expected="inputs with a positive range")
+        bound = params.min_D / r**2
+        if np.any(diag < bound):
+            raise ConfigError(f"LWPR initial D diagonal {diag.tolist()} is below the min_D "
+                              f"bound {bound.tolist()} (min_D = {params.min_D} / range^2)",
+                              field="min_D", value=params.min_D,
+                              expected="a bound no larger than the initial D")
+        init[L.INIT_MIN_D, :n] = bound
     return init
 
 
@@ -76,15 +97,17 @@ class LwprModel:
         params: the parameters.
         centered: True for local models with intercept on mean-zero inputs
             (zeroth order, regression); False for models through the origin (first order).
+        input_range: range of each input in kernel units, (n_in,), to which ``min_D``
+            is relative (None: 1, min_D in kernel units).
     """
 
-    def __init__(self, n_in: int, n_out: int, params: LwprParams, *, centered: bool = True
-                 ) -> None:
+    def __init__(self, n_in: int, n_out: int, params: LwprParams, *, centered: bool = True,
+                 input_range: FloatArray | None = None) -> None:
         self.n_in = n_in
         self.n_out = n_out
         self.params = params
         self.cfg = config_vector(params, centered, n_in)
-        self.init = initial_metric(params, n_in)
+        self.init = initial_metric(params, n_in, input_range)
         self.store = RFStore(n_in, n_out)
         self.work = Workspace(n_in, n_out, self.store.capacity)
         self._out = np.zeros((n_out, 2))

@@ -29,6 +29,18 @@ class LwprParams:
             [normalized input unit^-1 per unit cost gradient]; library 50, its cross example 250.
         w_gen: a new RF is created when no RF is activated more than this [0..1].
         w_prune: when two RFs are both activated more than this, one is pruned [0..1].
+        min_D: lower bound on the diagonal of every RF's distance metric, relative to
+            each input's range [1 / input range^2]: D_ii >= min_D / r_i^2, r_i the range of
+            input i in the kernel's units (Jacobian learners: the joint's upper - lower
+            limit, after ``joint_units`` and ``norm_in``; regressor: the RegressionSpec's
+            upper - lower, divided by ``norm_in``). min_D = 1 says an RF's 1-sigma half-width
+            1/sqrt(D_ii) along a joint never exceeds that joint's range. Enforced after
+            every distance-metric step (a projected gradient step: column i of M is
+            scaled so that D_ii reaches the bound, D -> S D S with S diagonal, which keeps
+            D = M^T M and, with ``diag_only``, sets M_ii = sqrt(bound)) and on a metric a
+            new RF copies from a neighbour. With a full metric the bound is on D_ii, the
+            slice of the Gaussian along axis i through its center. 0 (default): no bound,
+            the LWPR library's behaviour, in which the penalty term can drive D_ii to 0.
         penalty: weight gamma of the smoothness penalty gamma/n * sum(D_ij^2) in the
             distance-metric cost [output unit^2 * input unit^4].
         update_D: adapt the distance metric by the penalized leave-one-out gradient.
@@ -66,6 +78,7 @@ class LwprParams:
     init_alpha: float = 50.0
     w_gen: float = 0.1
     w_prune: float = 1.0
+    min_D: float = 0.0
     penalty: float = 1e-6
     update_D: bool = True
     meta: bool = False
@@ -109,6 +122,8 @@ class LwprParams:
                 raise bad(name, "a number in (0, 1]")
         if self.penalty < 0:
             raise bad("penalty", "a number >= 0")
+        if not self.min_D >= 0:
+            raise bad("min_D", "a number >= 0")
         if not 0 <= self.cutoff < 1:
             raise bad("cutoff", "a number in [0, 1)")
         if self.init_projections < 1:

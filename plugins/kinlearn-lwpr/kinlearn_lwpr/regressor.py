@@ -19,7 +19,7 @@ class LwprRegressor:
     """LWPR regressor (a ``kinlearn.learning.Regressor``); ``params.mode`` is not used.
 
     Args:
-        spec: input and output dimensions (the bounds are not used).
+        spec: input and output dimensions; its bounds only scale ``min_D``.
         params: LWPR parameters.
     """
 
@@ -28,7 +28,9 @@ class LwprRegressor:
         self.params = params
         self.norm = Normalization.for_inputs(spec.n_in, spec.n_out, params.norm_in,
                                              params.norm_out)
-        self.model = LwprModel(spec.n_in, spec.n_out, params, centered=True)
+        box = (self.norm.inputs(np.asarray(spec.upper, dtype=np.float64))
+               - self.norm.inputs(np.asarray(spec.lower, dtype=np.float64)))
+        self.model = LwprModel(spec.n_in, spec.n_out, params, centered=True, input_range=box)
 
     def learn_one(self, x: FloatArray, y: FloatArray) -> None:
         """Update with one input/output pair."""

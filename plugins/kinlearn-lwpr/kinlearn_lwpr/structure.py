@@ -3,7 +3,9 @@
 * A new RF is created at the input when no RF is activated above w_gen; it
   copies the distance metric (and the projection count) of the most active RF
   when that one is trustworthy and activated above w_gen / 10, and starts from
-  init_D otherwise (LWPR library ``lwpr_aux_update_one_add_prune``).
+  init_D otherwise (LWPR library ``lwpr_aux_update_one_add_prune``). A copied
+  metric below the ``min_D`` bound (a model trained without it, or restored) is
+  clamped to it first, so a collapsed metric does not spread.
 * When two RFs are both activated above w_prune, one of them is pruned. The C
   library removes the one with the smaller trace of D (the wider one; its
   source marks this choice as reversed from the original MATLAB code, which
@@ -20,12 +22,14 @@ import math
 import numpy as np
 
 from kinlearn_lwpr.compiled import entry, helper
+from kinlearn_lwpr.distance_metric import bound_metric, metric_from_cholesky
 from kinlearn_lwpr.layout import (
     ALPHA,
     B_LOG,
     BETA0,
     C_ADD_THRESHOLD,
     C_CENTERED,
+    C_DIAG_ONLY,
     C_INIT_LAMBDA,
     C_INIT_NREG,
     C_INIT_S2,
@@ -33,6 +37,7 @@ from kinlearn_lwpr.layout import (
     INIT_ALPHA,
     INIT_D,
     INIT_M,
+    INIT_MIN_D,
     K_CENTER,
     K_DDIAG,
     LAMBDA,
@@ -78,7 +83,7 @@ def init_rf(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.nd
         template: slot of the RF whose metric is copied, or -1 for init_D.
         z: center (kernel input), (n,).
         y: output at z (the initial intercept of a centered model).
-        init: (N_INIT, T) packed initial D, M and alpha.
+        init: (N_INIT, T) packed initial D, M and alpha, and the bounds of D_ii.
         cfg: configuration vector.
     """
     n = z.shape[0]
@@ -96,6 +101,9 @@ def init_rf(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.nd
             metric[d, k, M_CHOL, t] = metric[d, template, M_CHOL, t]
             metric[d, k, D_METRIC, t] = metric[d, template, D_METRIC, t]
             metric[d, k, ALPHA, t] = metric[d, template, ALPHA, t]
+        diag_only = cfg[C_DIAG_ONLY] != 0.0
+        if bound_metric(metric, d, k, init[INIT_MIN_D], diag_only, n):
+            metric_from_cholesky(metric, d, k, diag_only, n)
         scal[d, k, BETA0] = scal[d, template, BETA0]
         n_reg = int(scal[d, template, N_REG])
     else:

@@ -27,6 +27,7 @@ from kinlearn_lwpr.layout import (
     C_UPDATE_D,
     C_W_GEN,
     C_W_PRUNE,
+    INIT_MIN_D,
     K_DDIAG,
     LAMBDA,
     N_DATA,
@@ -97,7 +98,7 @@ def learn_sample(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: 
         count: the storage (capacity for one more RF per output must be available).
         n_pruned: the storage (capacity for one more RF per output must be available).
         stats: (3, n) sample count, mean and variance of the kernel inputs (information only).
-        init: (N_INIT, T) packed metric of new RFs.
+        init: (N_INIT, T) packed metric of new RFs and the bounds of D_ii.
         cfg: configuration vector.
         z: kernel input (normalized), (n,).
         u: regression input (normalized; equal to z in zeroth-order mode), (n,).
@@ -202,7 +203,7 @@ def learn_sample(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: 
                 update_distance_metric(kern, metric, proj, scal, d, k, w, dwdq, ddwdqdq,
                                        e_cv_k, e_k, dx, cfg[C_PENALTY], meta, cfg[C_META_RATE],
                                        diag_only, dwdM, dJ2dM, ddwdMdM, ddJ2dMdM, ps, deriv_ok,
-                                       n_c)
+                                       init[INIT_MIN_D], n_c)
             check_add_projection(proj, scal, d, k, n, cfg)
             for j in range(int(scal[d, k, N_REG])):
                 lam = proj[d, k, j, LAMBDA]
