@@ -2,6 +2,7 @@
 
 import json
 
+import numpy as np
 import pytest
 from kinlearn.cli import main
 from kinlearn.errors import ConfigError
@@ -71,3 +72,28 @@ def test_retest_needs_saved_models(tmp_path):
 def test_negative_train_steps_is_an_error():
     with pytest.raises(ConfigError, match="protocol.train_steps must be >= 0"):
         load_scenario("arm7-cartesian-linear", {"protocol.train_steps": -1})
+
+
+def test_the_compare_script_tables_two_learners_on_two_test_sets(linear_results, tmp_path):
+    """docs/scripts/compare_test_sets.py: medians per test seed and the paired counts."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    assert main(["retest", str(linear_results), "--test-seed", "1", "--test-seed", "2",
+                 "--json", str(a)]) == 0
+    report = json.loads(a.read_text())
+    for r in report["rows"]:            # a second "learner": the same runs, AE one degree lower
+        r["ae_deg"] -= 1.0
+    b.write_text(json.dumps(report))
+    script = Path(__file__).parents[1] / "docs" / "scripts" / "compare_test_sets.py"
+    fig = tmp_path / "cmp.png"
+    out = subprocess.run([sys.executable, str(script), str(fig), f"A={a}", f"B={b}"],
+                         capture_output=True, text=True, check=True).stdout
+    assert fig.stat().st_size > 1000
+    rows = [line for line in out.splitlines() if line.startswith("| 1 |") or line.startswith("| 2 |")]
+    assert len(rows) == 4
+    assert all("2/2 runs (median diff -1.00)" in r for r in rows if "| B |" in r)
+    ae = {r["run"]: r["ae_deg"] for r in json.loads(a.read_text())["rows"] if r["test_seed"] == 1}
+    assert "| 1 | A | 2 | " in out and f"{float(np.median(list(ae.values()))):.1f}" in out
