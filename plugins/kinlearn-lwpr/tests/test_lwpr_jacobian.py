@@ -26,7 +26,7 @@ def _fd_jacobian(f, q, h=1e-6):
     {"init_D": 200.0, "cutoff": 0.0, "diag_only": False},
     {"init_D": 200.0, "cutoff": 0.0, "diag_only": False, "meta": True},
     {"init_D": 200.0, "cutoff": 0.0, "kernel": "bisquare"},
-    {"init_D": 200.0, "cutoff": 0.0, "min_D": 150.0},
+    {"init_D": 200.0, "cutoff": 0.0, "min_D": 190.0},  # 15 of 27 RFs end at the bound
 ], ids=["diag", "full", "full-meta", "bisquare", "min_D"])
 def test_zeroth_order_jacobian_is_the_derivative_of_the_prediction(planar2_samples, params):
     robot, samples = planar2_samples
