@@ -1,6 +1,9 @@
 """``learner.init_from`` and ``kinlearn retest``: saved models tested again, on other test sets."""
 
 import json
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -76,10 +79,6 @@ def test_negative_train_steps_is_an_error():
 
 def test_the_compare_script_tables_two_learners_on_two_test_sets(linear_results, tmp_path):
     """docs/scripts/compare_test_sets.py: medians per test seed and the paired counts."""
-    import subprocess
-    import sys
-    from pathlib import Path
-
     a, b = tmp_path / "a.json", tmp_path / "b.json"
     assert main(["retest", str(linear_results), "--test-seed", "1", "--test-seed", "2",
                  "--json", str(a)]) == 0
