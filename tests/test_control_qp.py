@@ -19,11 +19,6 @@ from kinlearn.kinematics import TaskKinematics
 from kinlearn.robots import load_robot
 from scipy.optimize import lsq_linear
 
-try:
-    import daqp
-except ImportError:  # pragma: no cover
-    daqp = None
-
 DT = 0.05
 
 
@@ -113,6 +108,41 @@ def test_nullspace_share_of_the_secondary(arm7):
     assert np.linalg.norm(J @ dq) < 1e-2 * np.linalg.norm(dq)
 
 
+def kkt_violation(H, g, lb, ub, x):
+    """Largest violation of the box QP's optimality conditions at x, relative to the data's scale.
+
+    For min 1/2 x^T H x + g^T x on lb <= x <= ub with H positive definite, x is the unique optimum
+    iff the gradient r = H x + g vanishes on the free coordinates, r_i >= 0 at a lower bound and
+    r_i <= 0 at an upper bound (a fixed coordinate, lb_i = ub_i, takes any r_i).
+    """
+    r = H @ x + g
+    at_lb, at_ub = x <= lb, x >= ub
+    viol = np.where(at_lb & at_ub, 0.0,
+                    np.where(at_lb, np.maximum(0.0, -r), np.where(at_ub, np.maximum(0.0, r), np.abs(r))))
+    return float(viol.max()) / (1.0 + np.abs(g).max() + np.abs(H).max() * np.abs(x).max())
+
+
+def enumerated_box_qp(H, g, lb, ub):
+    """The box QP's optimum by trying every assignment free / at lb / at ub (3^n, small n only)."""
+    import itertools
+
+    n = g.size
+    best, best_obj = None, np.inf
+    for code in itertools.product(range(3), repeat=n):
+        c = np.array(code)
+        x = np.where(c == 1, lb, np.where(c == 2, ub, 0.0))
+        free = c == 0
+        if free.any():
+            rhs = -(g[free] + H[np.ix_(free, ~free)] @ x[~free])
+            x[free] = np.linalg.solve(H[np.ix_(free, free)], rhs)
+        if np.any(x < lb - 1e-12) or np.any(x > ub + 1e-12):
+            continue
+        v = 0.5 * x @ H @ x + g @ x
+        if v < best_obj:
+            best, best_obj = x, v
+    return best
+
+
 def test_box_solver_on_random_box_qps():
     rng = np.random.default_rng(5)
     for trial in range(600):
@@ -125,23 +155,26 @@ def test_box_solver_on_random_box_qps():
         if trial % 4 == 0:
             lb = lb + 1.5                                       # boxes that exclude 0
             ub = lb + rng.uniform(0, 1, size=n) * (rng.random(n) < 0.8)   # some lb == ub
+
+        def obj(v, H=H, g=g):
+            return 0.5 * v @ H @ v + g @ v
+
+        x, state = solve_box_qp(H, g, lb, ub)
+        assert x is not None
+        assert np.all(x >= lb) and np.all(x <= ub)
+        # the optimality certificate: H is positive definite, so KKT at x means x is the optimum
+        assert kkt_violation(H, g, lb, ub, x) <= 1e-10, trial
+        # and no worse than SciPy's BVLS (which, in SciPy 1.17, misses the optimum now and then)
         L = np.linalg.cholesky(H)
         ref = lsq_linear(L.T, -np.linalg.solve(L, g), bounds=(lb, np.maximum(ub, lb + 1e-12)),
                          method="bvls", tol=1e-15).x
         ref = np.clip(ref, lb, ub)
-        def obj(v, H=H, g=g):
-            return 0.5 * v @ H @ v + g @ v
-
-        if daqp is not None:        # BVLS misses the optimum now and then; take the better one
-            alt = np.clip(daqp.solve(H, g, np.zeros((0, n)), ub, lb)[0], lb, ub)
-            ref = alt if obj(alt) < obj(ref) else ref
-        x, state = solve_box_qp(H, g, lb, ub)
-        assert x is not None
-        assert np.all(x >= lb) and np.all(x <= ub)
-        tol = 1e-9 * (1.0 + abs(obj(ref)))
-        assert obj(x) <= obj(ref) + tol, trial
-        d = x - ref     # strong convexity: 1/2 d^T H d <= obj(ref) - obj(x*) for feasible ref
-        assert d @ H @ d <= 4 * tol, trial
+        assert obj(x) <= obj(ref) + 1e-9 * (1.0 + abs(obj(ref))), trial
+        if n <= 6:      # an independent exact reference: every active set tried
+            exact = enumerated_box_qp(H, g, lb, ub)
+            tol = 1e-9 * (1.0 + abs(obj(exact)))
+            d = x - exact   # strong convexity: 1/2 d^T H d <= obj(x) - obj(exact)
+            assert d @ H @ d <= 4 * tol, trial
         # the working set warm-starts an identical solve: no further iteration changes x
         x2, _ = solve_box_qp(H, g, lb, ub, state=state)
         np.testing.assert_allclose(x2, x, atol=1e-12 * max(1.0, np.abs(x).max()))
