@@ -6,7 +6,7 @@ dx ~= beta_r^T dq (beta_r: n x m, no intercept) trained by RLS with weight phi_r
 
     J(q) = sum_r phi_r(q) beta_r^T / sum_r phi_r(q)        (thesis eq. 8.3)
 
-over the active neurons. One sample costs one compiled call (or one vectorized NumPy
+over the active neurons (optionally only those with ``min_experience`` updates). One sample costs one compiled call (or one vectorized NumPy
 pass) over the active neurons only; there is no Python loop over neurons.
 """
 
@@ -80,9 +80,12 @@ def _learn_batch(Q: FloatArray, U: FloatArray, Y: FloatArray, lower: FloatArray,
 
 @jit
 def _predict(q: FloatArray, lower: FloatArray, inv_range: FloatArray, axis: FloatArray,
-             fcfg: FloatArray, normalized: bool, beta: FloatArray, idx_buf: np.ndarray,
-             val_buf: FloatArray) -> FloatArray:
-    """Sum phi_r beta_r (/ sum phi_r), shape (n, m); the nearest neuron if none is active."""
+             fcfg: FloatArray, normalized: bool, beta: FloatArray, counts: np.ndarray,
+             min_exp: int, idx_buf: np.ndarray, val_buf: FloatArray) -> FloatArray:
+    """Sum phi_r beta_r (/ sum phi_r), shape (n, m); the nearest neuron if none is active.
+
+    Active neurons with fewer than ``min_exp`` updates are left out, unless none has that many.
+    """
     qn = (q - lower) * inv_range
     d, ko = beta.shape[1], beta.shape[2]
     out = np.zeros((d, ko))
@@ -94,9 +97,17 @@ def _predict(q: FloatArray, lower: FloatArray, inv_range: FloatArray, axis: Floa
             for c in range(ko):
                 out[i, c] = f * beta[r, i, c]
         return out
+    floor = 0
+    if min_exp > 0:
+        for a in range(m):
+            if counts[idx_buf[row, a]] >= min_exp:
+                floor = min_exp
+                break
     s = 0.0
     for a in range(m):
         r = idx_buf[row, a]
+        if counts[r] < floor:
+            continue
         p = val_buf[row, a]
         s += p
         for i in range(d):
@@ -165,6 +176,7 @@ class RbfnJacobian:
         self._idx_buf = np.zeros((2, R), dtype=np.int64)
         self._val_buf = np.zeros((2, R))
         self._numba = params.backend == "numba"
+        self._min_exp = params.experience_for(n)
         self.beta = np.zeros((R, n, m))
         self.P = np.broadcast_to(np.eye(n) * params.delta, (R, n, n)).copy()
         self.counts = np.zeros(R, dtype=np.int64)
@@ -229,7 +241,7 @@ class RbfnJacobian:
         if self._numba:
             out = _predict(np.asarray(q, dtype=np.float64), self._lower, self._inv_range,
                            self._axis, self._fcfg, self.params.normalized, self.beta,
-                           self._idx_buf, self._val_buf)
+                           self.counts, self._min_exp, self._idx_buf, self._val_buf)
             return out.T.copy()
         return self._predict_numpy(np.asarray(q, dtype=np.float64)).T.copy()
 
@@ -240,6 +252,10 @@ class RbfnJacobian:
         if idx.size == 0:
             r, v = kernels.nearest_numpy(qn, self._axis, p.sigma)
             return self.beta[r] * (1.0 if p.normalized else v)
+        if self._min_exp > 0:
+            keep = self.counts[idx] >= self._min_exp
+            if keep.any():
+                idx, phi = idx[keep], phi[keep]
         out = np.einsum("r,rdk->dk", phi, self.beta[idx])
         return out / phi.sum() if p.normalized else out
 

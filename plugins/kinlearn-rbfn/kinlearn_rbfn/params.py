@@ -61,6 +61,11 @@ class RbfnParams:
         backend: ``"numba"`` (compiled per-sample kernels, default) or ``"numpy"`` (vectorized
             NumPy over the active neurons; same results to rounding, slower). The regressor
             always uses NumPy.
+        min_experience: neurons updated fewer times than this are left out of the Jacobian's
+            weighted mean [samples]; if no active neuron has that experience, every active
+            neuron answers (as with 0). 0: every active neuron (thesis 8.5.2 says nothing of
+            it). Thesis 8.5.3 excludes XCSF's RFs with fewer than 2n samples from control; -1
+            means that, 2n. The Jacobian learner only.
 
     """
 
@@ -77,6 +82,7 @@ class RbfnParams:
     trainer: Trainer = "rls"
     learning_rate: float = 0.5
     backend: Backend = "numba"
+    min_experience: int = 0
 
     def __post_init__(self) -> None:
         if isinstance(self.grid, bool) or not isinstance(self.grid, int) or self.grid < 1:
@@ -103,6 +109,10 @@ class RbfnParams:
             raise _bad("learning_rate", self.learning_rate, "a value in (0, 1]")
         if self.backend not in ("numba", "numpy"):
             raise _bad("backend", self.backend, "'numba' or 'numpy'")
+        if (isinstance(self.min_experience, bool) or not isinstance(self.min_experience, int)
+                or self.min_experience < -1):
+            raise _bad("min_experience", self.min_experience,
+                       "an int >= 0 (samples), or -1 for 2n")
         if self.error not in ("local", "global"):
             raise _bad("error", self.error, "'local' or 'global'")
         if self.error == "global" and self.trainer != "gradient":
@@ -113,6 +123,10 @@ class RbfnParams:
             raise _bad("normalized", self.normalized,
                        "True with error 'local' (local models fit the target themselves, so "
                        "their unnormalized sum would be off by sum phi_r)")
+
+    def experience_for(self, n_joints: int) -> int:
+        """The experience a neuron needs to enter predictions (``min_experience``; -1: 2n)."""
+        return 2 * n_joints if self.min_experience == -1 else self.min_experience
 
     @property
     def trace_max(self) -> float:

@@ -56,6 +56,36 @@ def test_jacobian_is_the_activity_weighted_mean_of_the_local_models():
         np.testing.assert_allclose(learner.jacobian(q), J, rtol=1e-10, atol=1e-12)
 
 
+@pytest.mark.parametrize("backend", ["numba", "numpy"])
+def test_min_experience_leaves_inexperienced_neurons_out_of_the_mean(backend):
+    learner = create("rbfn", SPEC, min_experience=40, backend=backend)
+    learner.learn_many(SAMPLES[:300])
+    state = learner.get_state()
+    beta, counts = state["beta"], state["counts"]
+    axis = (np.arange(3) + 0.5) / 3
+    C = np.array(list(itertools.product(axis, repeat=7)))
+    mixed = 0
+    for q in _inner(40, seed=2):
+        qn = SPEC.normalize(q)
+        phi = np.exp(-np.sum((C - qn) ** 2, axis=1) / 0.25**2)
+        phi[phi < 1e-3] = 0.0
+        keep = (phi > 0) & (counts >= 40)
+        if keep.any():                   # the experienced active neurons only
+            mixed += bool(((phi > 0) & (counts < 40)).any())
+            phi = np.where(keep, phi, 0.0)
+        J = np.einsum("r,rdk->kd", phi, beta) / phi.sum()
+        np.testing.assert_allclose(learner.jacobian(q), J, rtol=1e-10, atol=1e-12)
+    assert mixed >= 10       # the postures do mix experienced and inexperienced active neurons
+
+
+def test_min_experience_minus_one_means_2n_and_bad_values_are_named():
+    assert create("rbfn", SPEC, min_experience=-1).params.experience_for(7) == 14
+    with pytest.raises(ConfigError, match="min_experience"):
+        create("rbfn", SPEC, min_experience=-2)
+    with pytest.raises(ConfigError, match="min_experience"):
+        create("rbfn", SPEC, min_experience=2.5)
+
+
 @pytest.mark.parametrize("params", [
     {},
     {"weighting": "normalized", "placement": "edge"},
