@@ -42,16 +42,20 @@ def test_metric_derivatives_match_finite_differences(diag_only):
     out = [np.zeros(n * (n + 1) // 2) for _ in range(4)]
     metric_derivatives(metric, 0, 0, dx, -0.5 * w, 0.25 * w, diag_only, gamma, True, *out, n)
     dwdM, dJ2dM, ddwdMdM, ddJ2dMdM = out
-    h = 1e-5
+    # steps: the first difference's error is ~h^2 + eps/h, the second's ~h^2 + eps/h^2, so the
+    # second takes a larger step (with h = 1e-5 its rounding alone is ~1e-6 relative to w,
+    # which the last bits of a CPU's SIMD sums decide)
+    h1, h2 = 1e-5, 1e-4
     elements = _positions(n)[:n] if diag_only else _positions(n)
     for t, (i, j) in enumerate(elements):
         E = np.zeros((n, n))
-        E[i, j] = h
+        E[i, j] = 1.0
         for f, first, second in ((lambda A: _w(A, dx), dwdM, ddwdMdM),
                                  (lambda A: _j2(A, gamma), dJ2dM, ddJ2dMdM)):
-            fp, f0, fm = f(M + E), f(M), f(M - E)
-            assert np.isclose(first[t], (fp - fm) / (2 * h), rtol=1e-6, atol=1e-9), (i, j)
-            assert np.isclose(second[t], (fp - 2 * f0 + fm) / h**2, rtol=1e-4, atol=1e-6), (i, j)
+            fp, fm = f(M + h1 * E), f(M - h1 * E)
+            assert np.isclose(first[t], (fp - fm) / (2 * h1), rtol=1e-6, atol=1e-9), (i, j)
+            fp, f0, fm = f(M + h2 * E), f(M), f(M - h2 * E)
+            assert np.isclose(second[t], (fp - 2 * f0 + fm) / h2**2, rtol=1e-5, atol=1e-8), (i, j)
 
 
 def _cross_learner(**params):

@@ -70,7 +70,13 @@ def desired_velocity(x: FloatArray, x_target: FloatArray, t: float,
 
     """
     e = x_target - x
-    d = math.sqrt(float(e @ e))
+    # the sequential sum of squares, not e @ e: NumPy's dot of a short vector is not
+    # sequential on every CPU (with AVX-512 it differs in the last bit in ~1 in 5 cases), and
+    # the direct loop's compiled step computes exactly this sum
+    dd = 0.0
+    for v in e.tolist():
+        dd += v * v
+    d = math.sqrt(dd)
     if d == 0.0:
         return np.zeros_like(e)
     # profile_speed inlined (the same operations; one Python call less per control step)

@@ -178,8 +178,8 @@ if _DGESDD is not None:
 
         The same IEEE operations in the same order as ``desired_velocity`` (with ``dt``),
         :meth:`SvdController.step` and ``clip(q + dq dt, lower, upper)`` in NumPy (the
-        task-space distance is the sequential sum NumPy's dot computes for these sizes;
-        checked bit for bit in tests/test_svd_fused.py), in one compiled call.
+        task-space distance is a sequential sum of squares in both; checked bit for bit in
+        tests/test_svd_fused.py), in one compiled call.
 
         Args:
             J: Jacobian (m, n), C-ordered.
