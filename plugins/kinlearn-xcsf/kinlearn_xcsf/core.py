@@ -62,6 +62,14 @@ class XcsfCore:
         """Whether condensation is running."""
         return bool(self.prm[prm_idx.CONDENSING] > 0)
 
+    @property
+    def query_ccm(self) -> int:
+        """Micro-classifiers of a query's closest-classifier match set; 0: threshold matching.
+
+        ``closest_k`` once condensation runs (the Java XCSF's compaction type 1), else 0.
+        """
+        return int(self.params.closest_k) if self.condensing else 0
+
     def learn(self, x: FloatArray, u: FloatArray, y: FloatArray) -> int:
         """One learning iteration (x normalized); returns the match-set size.
 
@@ -105,7 +113,8 @@ class XcsfCore:
     def mixed_model(self, x: FloatArray, min_exp: int) -> FloatArray:
         """Fitness-weighted mean coefficients (d, k) at normalized x (a new array)."""
         out = np.empty((self.d, self.k))
-        mixed_model_packed(*self.bufs, self.layout, x, min_exp, self.params.closest_match, out)
+        mixed_model_packed(*self.bufs, self.layout, x, min_exp, self.params.closest_match, out,
+                           self.query_ccm)
         return out
 
     def jacobian_joints(self, q: FloatArray, lo: FloatArray, scale: FloatArray,
@@ -113,21 +122,22 @@ class XcsfCore:
         """The transposed mixed model (k, d) at x = (q - lo) * scale (a new array)."""
         out = np.empty((self.k, self.d))
         jacobian_joints_packed(*self.bufs, self.layout, q, lo, scale, min_exp,
-                               self.params.closest_match, self._work, out)
+                               self.params.closest_match, self._work, out, self.query_ccm)
         return out
 
     def predict(self, x: FloatArray, u: FloatArray, min_exp: int = 0) -> FloatArray:
         """System prediction (k,) at normalized x with regressor u (a new array)."""
         out = np.empty(self.k)
         predict_packed(*self.bufs, self.layout, x, u, min_exp, self.params.closest_match,
-                       self._work, out)
+                       self._work, out, self.query_ccm)
         return out
 
     def predict_many(self, X: FloatArray, U: FloatArray, min_exp: int = 0) -> FloatArray:
         """Predictions (N, k) for rows of normalized inputs X and regressors U."""
         out = np.empty((X.shape[0], self.k))
         predict_many_packed(*self.bufs, self.layout, np.ascontiguousarray(X),
-                            np.ascontiguousarray(U), min_exp, self.params.closest_match, out)
+                            np.ascontiguousarray(U), min_exp, self.params.closest_match, out,
+                            self.query_ccm)
         return out
 
     # --------------------------------------------------------------------- state

@@ -146,6 +146,13 @@ class XcsfParams:
             iterations are reached; 0 disables it [learning iterations].
         closest_match: at query time an empty match set falls back to the nearest RF by
             its ellipsoidal distance (closest-classifier matching).
+        closest_k: once condensation runs, a query's match set is the nearest RFs by
+            ellipsoidal distance (those with the query's experience), taken until their
+            numerosities reach this many micro-classifiers, whether or not they contain the
+            input [micro-classifiers]. The thesis' Java XCSF does this from the start of
+            condensation by default (compaction type 1, numClosestMatch 20), for matching in
+            general; here only for queries (predictions and Jacobians), learning keeps the
+            threshold matching. 0 (default, the spec): threshold matching at query time too.
         control_min_experience: RFs with fewer samples are left out of the Jacobian
             prediction (thesis 8.5.3: 2n = 14 for n = 7) [samples]; -1 means 2n.
     """
@@ -192,6 +199,7 @@ class XcsfParams:
     reset_gain_at_condensation: bool = False
     compact_at: int = 0
     closest_match: bool = True
+    closest_k: int = 0
     control_min_experience: int = -1
 
     def __post_init__(self) -> None:
@@ -237,6 +245,7 @@ class XcsfParams:
         need(self.condense_after >= 0, "condense_after", ">= 0 (0 disables it)")
         need(self.compact_at >= 0, "compact_at", ">= 0 (0 disables it)")
         need(self.control_min_experience >= -1, "control_min_experience", ">= 0 or -1 (2n)")
+        need(self.closest_k >= 0, "closest_k", "an integer >= 0 (micro-classifiers; 0: off)")
 
     def n_alleles(self, n: int) -> int:
         """Number of mutable alleles l of an RF in n input dimensions."""

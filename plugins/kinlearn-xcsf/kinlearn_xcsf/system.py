@@ -22,6 +22,7 @@ from kinlearn_xcsf.fields import (
     record_match,
     recorded_match,
     refresh_shape,
+    sqdist_rows,
 )
 from kinlearn_xcsf.fitness import update_fitness, update_match_set
 from kinlearn_xcsf.ga import breed, ga_due
@@ -204,10 +205,68 @@ def mixed_model(pop: Population, x: np.ndarray, min_exp: int, closest: bool,
 
 
 @njit(cache=True)
+def closest_model(pop: Population, x: np.ndarray, min_exp: int, k_micro: int,
+                  out: np.ndarray) -> int:
+    """Closest-classifier matching: the fitness-weighted mean of the nearest RFs, into ``out``.
+
+    The RFs with exp >= min_exp are taken in order of their ellipsoidal distance d^2 to x
+    until their numerosities add up to ``k_micro`` (the thesis' Java XCSF, compaction type 1,
+    numClosestMatch 20); they need not contain x. Returns the number of RFs taken (0: no RF
+    has that experience; ``out`` is then zero).
+    """
+    _zero(out)
+    size = pop.meta[SIZE]
+    d2 = np.empty(size)
+    idx = np.empty(size, dtype=np.int64)
+    m = 0
+    for j in range(size):
+        if pop.exp[j] >= min_exp:
+            d2[m] = sqdist_rows(pop.tri[j], pop.center[j], x)
+            idx[m] = j
+            m += 1
+    if m == 0:
+        return 0
+    order = np.argsort(d2[:m], kind="mergesort")   # stable: ties keep slot order
+    d, k = out.shape
+    wsum = 0.0
+    micro = 0
+    used = 0
+    for q in range(m):
+        j = idx[order[q]]
+        w = pop.fit[j]
+        B = pop.beta[j]
+        for a in range(d):
+            for o in range(k):
+                out[a, o] += w * B[a, o]
+        wsum += w
+        micro += pop.num[j]
+        used += 1
+        if micro >= k_micro:
+            break
+    if wsum > 0.0:
+        _scale(out, 1.0 / wsum)
+        return used
+    _zero(out)
+    return 0
+
+
+@njit(cache=True)
+def query_model(pop: Population, x: np.ndarray, min_exp: int, closest: bool, ccm: int,
+                out: np.ndarray) -> int:
+    """The model a query uses: :func:`closest_model` if ``ccm`` > 0 (falling back to
+    :func:`mixed_model` when no RF qualifies), else :func:`mixed_model`."""
+    if ccm > 0:
+        used = closest_model(pop, x, min_exp, ccm, out)
+        if used > 0:
+            return used
+    return mixed_model(pop, x, min_exp, closest, out)
+
+
+@njit(cache=True)
 def predict(pop: Population, x: np.ndarray, u: np.ndarray, min_exp: int, closest: bool,
-            work: np.ndarray, out: np.ndarray) -> int:
+            work: np.ndarray, out: np.ndarray, ccm: int = 0) -> int:
     """System prediction y = beta_mix^T u into ``out`` (k,); ``work`` is a (d, k) buffer."""
-    used = mixed_model(pop, x, min_exp, closest, work)
+    used = query_model(pop, x, min_exp, closest, ccm, work)
     d, k = work.shape
     for o in range(k):
         s = 0.0
@@ -219,11 +278,11 @@ def predict(pop: Population, x: np.ndarray, u: np.ndarray, min_exp: int, closest
 
 @njit(cache=True)
 def predict_many(pop: Population, X: np.ndarray, U: np.ndarray, min_exp: int, closest: bool,
-                 out: np.ndarray) -> None:
+                 out: np.ndarray, ccm: int = 0) -> None:
     """Predict for every row of X (normalized inputs) and U (regressors) into out (N, k)."""
     work = np.empty((U.shape[1], out.shape[1]))
     for r in range(X.shape[0]):
-        predict(pop, X[r], U[r], min_exp, closest, work, out[r])
+        predict(pop, X[r], U[r], min_exp, closest, work, out[r], ccm)
 
 
 # ---------------------------------------------------------------------------
@@ -259,10 +318,10 @@ def learn_joints_packed(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: np.n
 def jacobian_joints_packed(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: np.ndarray,
                            lay: np.ndarray, q: np.ndarray, lo: np.ndarray, scale: np.ndarray,
                            min_exp: int, closest: bool, work: np.ndarray,
-                           out: np.ndarray) -> int:
-    """Out (k, d) = the transpose of :func:`mixed_model` at (q - lo) * scale; ``work`` (d, k)."""
-    used = mixed_model(unpack(f8, i8, f4, u1, lay), _normalized(q, lo, scale), min_exp,
-                       closest, work)
+                           out: np.ndarray, ccm: int = 0) -> int:
+    """Out (k, d) = the transpose of :func:`query_model` at (q - lo) * scale; ``work`` (d, k)."""
+    used = query_model(unpack(f8, i8, f4, u1, lay), _normalized(q, lo, scale), min_exp,
+                       closest, ccm, work)
     d, k = work.shape
     for o in range(k):
         for a in range(d):
@@ -273,25 +332,25 @@ def jacobian_joints_packed(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: n
 @njit(cache=True)
 def mixed_model_packed(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: np.ndarray,
                        lay: np.ndarray, x: np.ndarray, min_exp: int, closest: bool,
-                       out: np.ndarray) -> int:
-    """:func:`mixed_model` on the packed population."""
-    return mixed_model(unpack(f8, i8, f4, u1, lay), x, min_exp, closest, out)
+                       out: np.ndarray, ccm: int = 0) -> int:
+    """:func:`query_model` on the packed population."""
+    return query_model(unpack(f8, i8, f4, u1, lay), x, min_exp, closest, ccm, out)
 
 
 @njit(cache=True)
 def predict_packed(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: np.ndarray,
                    lay: np.ndarray, x: np.ndarray, u: np.ndarray, min_exp: int,
-                   closest: bool, work: np.ndarray, out: np.ndarray) -> int:
+                   closest: bool, work: np.ndarray, out: np.ndarray, ccm: int = 0) -> int:
     """:func:`predict` on the packed population."""
-    return predict(unpack(f8, i8, f4, u1, lay), x, u, min_exp, closest, work, out)
+    return predict(unpack(f8, i8, f4, u1, lay), x, u, min_exp, closest, work, out, ccm)
 
 
 @njit(cache=True)
 def predict_many_packed(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: np.ndarray,
                         lay: np.ndarray, X: np.ndarray, U: np.ndarray, min_exp: int,
-                        closest: bool, out: np.ndarray) -> None:
+                        closest: bool, out: np.ndarray, ccm: int = 0) -> None:
     """:func:`predict_many` on the packed population."""
-    predict_many(unpack(f8, i8, f4, u1, lay), X, U, min_exp, closest, out)
+    predict_many(unpack(f8, i8, f4, u1, lay), X, U, min_exp, closest, out, ccm)
 
 
 @njit(cache=True)

@@ -1,0 +1,91 @@
+"""Closest-classifier matching at query time (`closest_k`, the Java XCSF's compaction type 1)."""
+
+import numpy as np
+from kinlearn.kinematics import Kinematics
+from kinlearn.learning import create
+from kinlearn.robots import load_robot
+from kinlearn.testing import kinematic_stream
+from kinlearn_xcsf.system import closest_model, mixed_model
+from xcsf_helpers import build, ref_sqdists
+
+
+def _reference(centers, radii, angles, num, exp, fit, beta, x, min_exp, k_micro):
+    d2 = ref_sqdists(centers, radii, angles, x)
+    order = [j for j in np.argsort(d2, kind="stable") if exp[j] >= min_exp]
+    taken, micro = [], 0
+    for j in order:
+        taken.append(j)
+        micro += num[j]
+        if micro >= k_micro:
+            break
+    w = fit[taken]
+    return np.einsum("r,rdk->dk", w, beta[taken]) / w.sum(), len(taken)
+
+
+def test_closest_model_mixes_the_nearest_experienced_rfs_up_to_k_micro_classifiers():
+    rng = np.random.default_rng(3)
+    m, n, k = 40, 3, 2
+    centers = rng.uniform(0, 1, (m, n))
+    radii = rng.uniform(0.05, 0.3, (m, n))
+    angles = rng.uniform(-np.pi, np.pi, (m, n * (n - 1) // 2))
+    pop, _, _ = build(centers, radii, angles, d=n, k=k)
+    num = rng.integers(1, 6, m)
+    exp = rng.integers(0, 30, m)
+    fit = rng.uniform(0.01, 1.0, m)
+    beta = rng.normal(size=(m, n, k))
+    pop.num[:m], pop.exp[:m], pop.fit[:m], pop.beta[:m] = num, exp, fit, beta
+    out = np.empty((n, k))
+    far_from_all = 0
+    for x in rng.uniform(-0.2, 1.2, (50, n)):
+        for min_exp, k_micro in ((0, 20), (14, 20), (6, 1), (0, 10_000)):
+            used = closest_model(pop, x, min_exp, k_micro, out)
+            ref, n_ref = _reference(centers, radii, angles, num, exp, fit, beta, x, min_exp,
+                                    k_micro)
+            assert used == n_ref
+            np.testing.assert_allclose(out, ref, rtol=1e-12, atol=1e-12)
+        far_from_all += bool(ref_sqdists(centers, radii, angles, x).min() > 1.0)
+    assert far_from_all > 10      # the queries include inputs no RF contains
+    # no RF with the experience asked for: nothing taken, the caller falls back
+    assert closest_model(pop, centers[0], 10_000, 20, out) == 0 and not out.any()
+    # k_micro 1 near an RF's center is that RF's model alone (it is the nearest)
+    j = int(np.argmax(exp))
+    used = closest_model(pop, centers[j], int(exp[j]), 1, out)
+    assert used == 1
+    np.testing.assert_allclose(out, beta[j], rtol=1e-14)
+    # threshold matching is a different rule (it uses only the RFs containing x)
+    x = rng.uniform(0, 1, n)
+    mixed = np.empty((n, k))
+    mixed_model(pop, x, 0, True, mixed)
+    closest_model(pop, x, 0, 20, out)
+    assert not np.allclose(mixed, out)
+
+
+def test_closest_k_acts_on_queries_once_condensation_runs():
+    robot = load_robot("arm7")
+    spec = robot.spec(n_task=3, seed=0)
+    samples = list(kinematic_stream(Kinematics(robot), spec, 3000, seed=4))
+    plain = create("xcsf", spec, n_max=600)
+    ccm = create("xcsf", spec, n_max=600, closest_k=20)
+    for s in samples:
+        plain.learn(s)
+        ccm.learn(s)
+    qs = [s.q for s in samples[::300]]
+    # before condensation the two are the same learner (learning never uses closest_k)
+    for q in qs:
+        np.testing.assert_array_equal(plain.jacobian(q), ccm.jacobian(q))
+    ccm.impl.condense()
+    core = ccm.impl.core
+    assert core.query_ccm == 20
+    pop = core.pop
+    size = core.n_rfs
+    min_exp = ccm.impl._min_exp
+    lo, scale = ccm.impl._lo, ccm.impl._scale
+    changed = 0
+    for q in qs:
+        x = (q - lo) * scale
+        ref = np.empty((7, 3))
+        closest_model(pop, x, min_exp, 20, ref)
+        J = ccm.jacobian(q)
+        np.testing.assert_array_equal(J, ref.T)
+        changed += not np.array_equal(J, plain.jacobian(q))
+    assert changed >= 5 and size > 20
