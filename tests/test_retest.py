@@ -96,3 +96,21 @@ def test_the_compare_script_tables_two_learners_on_two_test_sets(linear_results,
     assert all("2/2 runs (median diff -1.00)" in r for r in rows if "| B |" in r)
     ae = {r["run"]: r["ae_deg"] for r in json.loads(a.read_text())["rows"] if r["test_seed"] == 1}
     assert "| 1 | A | 2 | " in out and f"{float(np.median(list(ae.values()))):.1f}" in out
+
+
+def test_learner_set_rebuilds_each_model_with_other_params_and_its_state(linear_results, tmp_path):
+    base = retest(linear_results, [7])
+    # forgetting acts only while learning: the test (learning off) must not change at all
+    changed = retest(linear_results, [7], learner_params={"forgetting": 0.9})
+    assert changed["learner_params"] == {"forgetting": 0.9}
+    for a, b in zip(base["rows"], changed["rows"]):
+        assert {k: a[k] for k in ("gr", "pe", "ae_deg", "jac_err")} == \
+            {k: b[k] for k in ("gr", "pe", "ae_deg", "jac_err")}
+    with pytest.raises(ConfigError, match="no_such_param"):
+        retest(linear_results, [7], learner_params={"no_such_param": 1})
+    out = tmp_path / "ls.json"
+    assert main(["retest", str(linear_results), "--run", "0", "--learner-set", "forgetting=0.9",
+                 "--json", str(out)]) == 0
+    assert json.loads(out.read_text())["learner_params"] == {"forgetting": 0.9}
+    # the saved models themselves are untouched
+    assert retest(linear_results, [7])["rows"] == base["rows"]

@@ -101,7 +101,8 @@ def _cmd_retest(args: argparse.Namespace) -> int:
     from kinlearn.experiment.retest import retest
 
     report = retest(args.results, args.test_seed or [424242], runs=args.run,
-                    overrides=parse_overrides(args.set))
+                    overrides=parse_overrides(args.set),
+                    learner_params=parse_overrides(args.learner_set))
     print(f"{'test_seed':>10} {'gr':>7} {'pe':>7} {'ae_deg':>7} {'steps':>7} {'jac_err':>8}"
           "   (medians over the runs)")
     for ts, m in report["median_by_test_seed"].items():
@@ -216,6 +217,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scenario field for the test, e.g. "
                         "--set controller.secondary_gain=0.1")
+    p.add_argument("--learner-set", action="append", default=[], metavar="KEY=VALUE",
+                   help="change a parameter of the saved models for the test, keeping their "
+                        "learned state, e.g. --learner-set closest_k=20 (xcsf)")
     p.add_argument("--json", help="also write every run's metrics to this JSON file")
     p.add_argument("--figure", help="also draw box plots per test set into this PNG file")
     p.set_defaults(func=_cmd_retest)

@@ -5,10 +5,14 @@ one test phase (learning off, thesis 8.3) with each model on the fixed test set 
 given ``test_seed`` — the same engine and metrics as the protocol (the scenario is the results
 folder's own ``scenario.yaml`` with ``learner.init_from`` set and ``protocol.train_steps: 0``).
 It shows how much a figure depends on the particular 100 test tasks rather than on the model.
+``learner_params`` changes parameters of the saved models for the test (each model is rebuilt
+with them and given its saved state): a query-time rule, for instance, can be compared on the
+very same learned state.
 """
 
 from __future__ import annotations
 
+import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -32,9 +36,31 @@ def saved_models(results: Path) -> list[tuple[int, Path]]:
     return found
 
 
+def with_params(model: Path, params: dict[str, Any], out: Path) -> Path:
+    """Write ``model`` rebuilt with ``params`` changed (its learned state kept) to ``out``."""
+    from kinlearn.learning import create, load, save
+
+    learner = load(model)
+    try:
+        rebuilt = create(learner.name, learner.spec, **{**_params_of(learner), **params})
+        rebuilt.set_state(learner.get_state())
+    except (KeyError, ValueError) as exc:
+        raise ConfigError(f"{model}: the saved state does not take --learner-set {params}: {exc}",
+                          source=str(model), field="learner_params", value=params) from exc
+    save(rebuilt, out)
+    return out
+
+
+def _params_of(learner: Any) -> dict[str, Any]:
+    from kinlearn.learning.params import params_to_dict
+
+    return dict(params_to_dict(learner.params))
+
+
 def retest(results: str | Path, test_seeds: Sequence[int], *,
            runs: Sequence[int] | None = None,
-           overrides: dict[str, Any] | None = None) -> dict[str, Any]:
+           overrides: dict[str, Any] | None = None,
+           learner_params: dict[str, Any] | None = None) -> dict[str, Any]:
     """Final metrics of each saved model on the test set of each seed.
 
     Args:
@@ -43,6 +69,8 @@ def retest(results: str | Path, test_seeds: Sequence[int], *,
         runs: run indices to retest (default: all with a saved model).
         overrides: further scenario fields for the test, e.g.
             ``{"controller.secondary_gain": 0.1}`` (the learner's fields are fixed).
+        learner_params: parameters of the saved models to change for the test, e.g.
+            ``{"closest_k": 20}``; each model is rebuilt with them and its saved state.
 
     Returns:
         ``{"results", "scenario", "rows": [{"run", "test_seed", gr, pe, ae_deg, steps,
@@ -67,19 +95,23 @@ def retest(results: str | Path, test_seeds: Sequence[int], *,
                               field="--run", value=missing[0])
         models = [(i, p) for i, p in models if i in set(runs)]
     rows: list[dict[str, Any]] = []
-    for index, model in models:
-        for ts in test_seeds:
-            sc = load_scenario(str(scenario_file), {
-                **(overrides or {}),
-                "learner.init_from": str(model), "learner.params": {},
-                "protocol.train_steps": 0, "protocol.test_seed": int(ts)})
-            final = run_direct(sc, sc.seed + index).final
-            rows.append({"run": index, "test_seed": int(ts),
-                         **{k: final[k] for k in (*METRICS, "jac_err")}})
+    with tempfile.TemporaryDirectory(prefix="kinlearn-retest-") as tmp:
+        for index, model in models:
+            if learner_params:
+                model = with_params(model, learner_params, Path(tmp) / f"{index:03d}.npz")
+            for ts in test_seeds:
+                sc = load_scenario(str(scenario_file), {
+                    **(overrides or {}),
+                    "learner.init_from": str(model), "learner.params": {},
+                    "protocol.train_steps": 0, "protocol.test_seed": int(ts)})
+                final = run_direct(sc, sc.seed + index).final
+                rows.append({"run": index, "test_seed": int(ts),
+                             **{k: final[k] for k in (*METRICS, "jac_err")}})
     medians = {int(ts): {k: float(np.median([r[k] for r in rows if r["test_seed"] == ts]))
                          for k in (*METRICS, "jac_err")} for ts in test_seeds}
     return {"results": str(folder), "scenario": sc.name if rows else "", "rows": rows,
-            "overrides": dict(overrides or {}), "median_by_test_seed": medians}
+            "overrides": dict(overrides or {}), "learner_params": dict(learner_params or {}),
+            "median_by_test_seed": medians}
 
 
 def plot_retest(report: dict[str, Any], path: str | Path) -> Path:
