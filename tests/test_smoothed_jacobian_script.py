@@ -1,0 +1,36 @@
+"""docs/scripts/smoothed_jacobian.py: the smoothing error of the true Jacobian under a kernel."""
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+from kinlearn.kinematics import TaskKinematics
+from kinlearn.robots import load_robot
+
+SCRIPT = Path(__file__).parents[1] / "docs" / "scripts" / "smoothed_jacobian.py"
+
+
+def _module():
+    spec = importlib.util.spec_from_file_location("smoothed_jacobian", SCRIPT)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_smoothing_error_vanishes_for_a_narrow_kernel_and_grows_with_its_width():
+    mod = _module()
+    robot = load_robot("arm7")
+    tk = TaskKinematics.of(robot, "cartesian")
+    lo, hi = robot.lower, robot.upper
+    errs = [mod.smoothing_error(tk, lo, hi, np.full(7, s), 8, 40, np.random.default_rng(1))
+            for s in (1e-6, 0.1, 0.4)]
+    assert errs[0] < 1e-6          # J is smooth: a vanishing kernel leaves it as it is
+    assert errs[0] < errs[1] < errs[2]
+    # second-order smoothing: the error of sigma 0.1 is about sigma^2 |J''| / (2 |J|), small
+    assert 1e-3 < errs[1] < 0.1
+
+
+def test_the_script_prints_every_kernel_for_both_task_spaces(capsys):
+    _module().main(["--postures", "3", "--offsets", "10"])
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == 6 and all("median relative error" in line for line in lines)
