@@ -123,19 +123,24 @@ def _set_prediction(pop: Population, midx: np.ndarray, nm: int, u: np.ndarray,
 @njit(cache=True)
 def _accumulate(pop: Population, midx: np.ndarray, nm: int, min_exp: int,
                 out: np.ndarray) -> float:
-    d, k = out.shape
     wsum = 0.0
     for q in range(nm):
         j = midx[q]
         if pop.exp[j] < min_exp:
             continue
         w = pop.fit[j]
-        B = pop.beta[j]
-        for a in range(d):
-            for o in range(k):
-                out[a, o] += w * B[a, o]
+        _add_scaled(out, w, pop.beta[j])
         wsum += w
     return wsum
+
+
+@njit(cache=True)
+def _add_scaled(out: np.ndarray, w: float, B: np.ndarray) -> None:
+    """out += w B, elementwise over (d, k)."""
+    d, k = out.shape
+    for a in range(d):
+        for o in range(k):
+            out[a, o] += w * B[a, o]
 
 
 @njit(cache=True)
@@ -227,17 +232,13 @@ def closest_model(pop: Population, x: np.ndarray, min_exp: int, k_micro: int,
     if m == 0:
         return 0
     order = np.argsort(d2[:m], kind="mergesort")   # stable: ties keep slot order
-    d, k = out.shape
     wsum = 0.0
     micro = 0
     used = 0
     for q in range(m):
         j = idx[order[q]]
         w = pop.fit[j]
-        B = pop.beta[j]
-        for a in range(d):
-            for o in range(k):
-                out[a, o] += w * B[a, o]
+        _add_scaled(out, w, pop.beta[j])
         wsum += w
         micro += pop.num[j]
         used += 1
