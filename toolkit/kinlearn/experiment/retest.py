@@ -43,9 +43,13 @@ def with_params(model: Path, params: dict[str, Any], out: Path) -> Path:
     learner = load(model)
     try:
         rebuilt = create(learner.name, learner.spec, **{**_params_of(learner), **params})
+    except ConfigError as exc:
+        raise ConfigError(f"{model}: --learner-set {params}: {exc}", source=str(model),
+                          field="learner_params", value=params) from exc
+    try:
         rebuilt.set_state(learner.get_state())
     except (KeyError, ValueError) as exc:
-        raise ConfigError(f"{model}: the saved state does not take --learner-set {params}: {exc}",
+        raise ConfigError(f"{model}: the saved state does not fit --learner-set {params}: {exc}",
                           source=str(model), field="learner_params", value=params) from exc
     save(rebuilt, out)
     return out
