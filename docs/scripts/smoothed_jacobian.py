@@ -44,9 +44,8 @@ def main(argv: list[str] | None = None) -> None:
         "RBFN sigma 0.25, [0, 1]-normalized": (hi - lo) * 0.25 / np.sqrt(2),
     }
     rng = np.random.default_rng(args.seed)
-    for kind in ("egocentric", "cartesian"):
-        vp = (-0.15, 0.10, 0.0) if kind == "egocentric" else None
-        tk = TaskKinematics.of(robot, kind, viewpoint=vp)
+    for kind in ("egocentric", "cartesian"):   # egocentric: the thesis' default viewpoint
+        tk = TaskKinematics.of(robot, kind)
         for label, sigma in kernels.items():
             err = smoothing_error(tk, lo, hi, sigma, args.postures, args.offsets, rng)
             print(f"{kind:>10}  {label:<36} median relative error {err:.3f}")

@@ -6,8 +6,9 @@ dx ~= beta_r^T dq (beta_r: n x m, no intercept) trained by RLS with weight phi_r
 
     J(q) = sum_r phi_r(q) beta_r^T / sum_r phi_r(q)        (thesis eq. 8.3)
 
-over the active neurons (optionally only those with ``min_experience`` updates). One sample costs one compiled call (or one vectorized NumPy
-pass) over the active neurons only; there is no Python loop over neurons.
+over the active neurons (optionally only those with ``min_experience`` updates). One sample
+costs one compiled call (or one vectorized NumPy pass) over the active neurons only; there is
+no Python loop over neurons.
 """
 
 from __future__ import annotations

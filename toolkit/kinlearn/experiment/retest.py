@@ -39,10 +39,11 @@ def saved_models(results: Path) -> list[tuple[int, Path]]:
 def with_params(model: Path, params: dict[str, Any], out: Path) -> Path:
     """Write ``model`` rebuilt with ``params`` changed (its learned state kept) to ``out``."""
     from kinlearn.learning import create, load, save
+    from kinlearn.learning.params import params_to_dict
 
     learner = load(model)
     try:
-        rebuilt = create(learner.name, learner.spec, **{**_params_of(learner), **params})
+        rebuilt = create(learner.name, learner.spec, **{**params_to_dict(learner.params), **params})
     except ConfigError as exc:
         raise ConfigError(f"{model}: --learner-set {params}: {exc}", source=str(model),
                           field="learner_params", value=params) from exc
@@ -53,12 +54,6 @@ def with_params(model: Path, params: dict[str, Any], out: Path) -> Path:
                           source=str(model), field="learner_params", value=params) from exc
     save(rebuilt, out)
     return out
-
-
-def _params_of(learner: Any) -> dict[str, Any]:
-    from kinlearn.learning.params import params_to_dict
-
-    return dict(params_to_dict(learner.params))
 
 
 def retest(results: str | Path, test_seeds: Sequence[int], *,
