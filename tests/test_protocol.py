@@ -119,3 +119,50 @@ def test_test_secondary_gain_is_checked():
                                                     "controller.secondary": "none"}), 0)
     with pytest.raises(ConfigError, match="must be >= 0"):
         _short("arm7-cartesian-linear", **{"protocol.test_secondary_gain": -1.0})
+
+
+def _machine(**cfg):
+    from kinlearn.experiment.protocol import ProtocolMachine
+    from kinlearn.scenario import ProtocolConfig
+    from kinlearn.tasks import Task
+
+    def task(i):
+        return Task(q_start=np.full(2, float(i)), q_goal=np.zeros(2),
+                    p_target=np.array([float(i), 0.0, 0.0]), x_target=np.array([float(i), 0.0, 0.0]))
+
+    training = (task(i) for i in range(1, 10_000))
+    pc = ProtocolConfig(train_steps=50, test_every=50, test_tasks=1, **cfg)
+    return ProtocolMachine(pc, 0.05, [task(0)], training, lambda: 0), task
+
+
+@pytest.mark.parametrize("from_start", [False, True])
+def test_train_from_start_resets_the_arm_after_every_task(from_start):
+    """Continuous goal babbling keeps the arm where a reached task left it; with
+    ``train_from_start`` every training task starts from its own start posture (no sample
+    across the reset), as test tasks do."""
+    m, task = _machine(train_from_start=from_start)
+    cmd = m.start()
+    np.testing.assert_array_equal(cmd.reset, task(1).q_start)
+    J = np.zeros((3, 2))
+    far = np.array([100.0, 0.0, 0.0])
+    cmd = m.observe(task(1).q_start, far, far, J, J)    # the reset posture: a task start
+    assert cmd.learn and cmd.reset is None
+    # the arm reaches target 1: task 2 follows
+    cmd = m.observe(np.zeros(2), task(1).p_target, task(1).x_target, J, J)
+    np.testing.assert_array_equal(cmd.target, task(2).x_target)
+    if from_start:
+        assert not cmd.learn and cmd.t == 0.0
+        np.testing.assert_array_equal(cmd.reset, task(2).q_start)
+        cmd = m.observe(task(2).q_start, far, far, J, J)  # the reset counts no step
+        assert cmd.learn and cmd.reset is None and m.train_step == 1
+    else:
+        assert cmd.learn and cmd.reset is None and m.train_step == 1
+
+
+def test_train_from_start_changes_training_only_when_set():
+    base = _short("arm7-cartesian-linear")
+    assert base.protocol.train_from_start is False
+    a = run_direct(base, 3)
+    b = run_direct(_short("arm7-cartesian-linear", **{"protocol.train_from_start": True}), 3)
+    assert a.curve != b.curve
+    assert b.final["train_tasks"] > 0

@@ -148,6 +148,11 @@ class ProtocolConfig:
         sample_min_error: skip samples whose |dx - J dq| is below this [task units/s], >= 0;
             0 keeps all.
         learn_at_limits: also learn while a joint sits at its limit (thesis: no).
+        train_from_start: start every training task from its own start posture, as the test
+            tasks do (a reset after each task, reached or not); default ``False``: continuous
+            goal babbling, the next task starts where the arm is and only a failed task resets
+            it (spec ALGORITHMS.md section 8). A diagnostic of how much the training postures
+            decide (docs/results.md).
         test_secondary_gain: gain [1/s] of the joint-centre constraint during test phases;
             ``None`` (default): the controller's ``secondary_gain`` in both phases. In training
             the constraint's nullspace motion is the exploration that excites the joint
@@ -166,6 +171,7 @@ class ProtocolConfig:
     accel: float = 0.60
     sample_min_error: float = 0.0
     learn_at_limits: bool = False
+    train_from_start: bool = False
     test_secondary_gain: float | None = None
 
 

@@ -9,7 +9,8 @@ The direct engine (:mod:`kinlearn.experiment.engine`) and the Drake supervisor s
 
 Training: ``test_every`` control steps of continuous goal babbling per phase — when a target
 is reached the next one follows from where the arm is; after a failed task the arm is reset to
-the next task's start posture. Test: learning off, each task of the fixed test set from its
+the next task's start posture (with ``train_from_start`` every task starts from its own start
+posture). Test: learning off, each task of the fixed test set from its
 start posture; metrics gr, pe, ae_deg, steps (kinlearn.metrics) and jac_err (mean relative
 Frobenius error of the Jacobian used against Pinocchio along the test trajectories).
 """
@@ -129,6 +130,9 @@ class ProtocolMachine:
             self._train_reached += 1
             self._train_tasks += 1
             self._next_train_task()
+            if cfg.train_from_start:
+                self._fresh = True
+                return Command(self._train_task.x_target, 0.0, False, self._train_task.q_start)
             return Command(self._train_task.x_target, self.dt, True)
         if self._train_steps_in_task >= cfg.step_limit:
             self._train_tasks += 1
