@@ -29,6 +29,7 @@ def test_test_phase_metrics_equal_reach_on_the_same_tasks():
 def test_analytic_jacobian_reaches_every_goal():
     res = run_direct(_short("arm7-cartesian-analytic"), seed=1)
     assert res.final["gr"] == 100.0 and res.final["pe"] > 99.0 and res.final["jac_err"] == 0.0
+    assert 0.0 <= res.final["dir_err_deg"] < 1e-4
     assert [row["train_step"] for row in res.curve] == [150, 300]
 
 

@@ -89,7 +89,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     report = validate_model(args.model, robot=args.robot, task_space=args.task_space,
                             n=args.samples, seed=args.seed)
     for k, v in report.items():
-        print(f"{k:>16}: {v}")
+        print(f"{k:>18}: {v}")
     return 0
 
 
@@ -103,11 +103,11 @@ def _cmd_retest(args: argparse.Namespace) -> int:
     report = retest(args.results, args.test_seed or [424242], runs=args.run,
                     overrides=parse_overrides(args.set),
                     learner_params=parse_overrides(args.learner_set))
-    print(f"{'test_seed':>10} {'gr':>7} {'pe':>7} {'ae_deg':>7} {'steps':>7} {'jac_err':>8}"
-          "   (medians over the runs)")
+    print(f"{'test_seed':>10} {'gr':>7} {'pe':>7} {'ae_deg':>7} {'steps':>7} {'jac_err':>8} "
+          f"{'dir_err':>8}   (medians over the runs)")
     for ts, m in report["median_by_test_seed"].items():
         print(f"{ts:>10} {m['gr']:7.1f} {m['pe']:7.2f} {m['ae_deg']:7.2f} {m['steps']:7.2f} "
-              f"{m['jac_err']:8.4f}")
+              f"{m['jac_err']:8.4f} {m['dir_err_deg']:8.2f}")
     if args.json:
         write_json(Path(args.json), report)
     if args.figure:

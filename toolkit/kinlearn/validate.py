@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from kinlearn.errors import ConfigError
+from kinlearn.jacobian_metrics import direction_error_deg
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.learning import load, read_header
 from kinlearn.robots import from_urdf, load_robot
@@ -16,7 +17,8 @@ from kinlearn.testing.streams import relative_error
 
 def validate_model(path: str | Path, *, robot: str | None = None, task_space: str | None = None,
                    n: int = 1000, seed: int = 0) -> dict[str, Any]:
-    """Relative Frobenius error of the model's J against Pinocchio at n uniform random q.
+    """Relative Frobenius error of the model's J against Pinocchio at n uniform random q, and the
+    direction error of its inverse there (:mod:`kinlearn.jacobian_metrics`).
 
     Args:
         path: the ``.npz`` model (from ``kinlearn run`` or :func:`kinlearn.learning.save`).
@@ -54,10 +56,13 @@ def validate_model(path: str | Path, *, robot: str | None = None, task_space: st
     rng = np.random.default_rng(seed)
     lo, hi = model.spec.lower, model.spec.upper
     inner = (lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo))
-    errs = np.array([relative_error(model.jacobian(q), tk.jacobian(q))
-                     for q in rng.uniform(*inner, size=(n, r.n_joints))])
+    pairs = [(model.jacobian(q), tk.jacobian(q)) for q in rng.uniform(*inner, size=(n, r.n_joints))]
+    errs = np.array([relative_error(Jh, J) for Jh, J in pairs])
+    dir_errs = np.array([direction_error_deg(Jh, J) for Jh, J in pairs])
     return {"model": str(path), "learner": header["plugin"], "robot": robot_name,
             "task_space": kind, "n_rfs": model.n_rfs, "test_postures": n,
             "jac_err_mean": float(errs.mean()), "jac_err_median": float(np.median(errs)),
             "jac_err_q90": float(np.percentile(errs, 90)),
+            "dir_err_deg_mean": float(dir_errs.mean()),
+            "dir_err_deg_median": float(np.median(dir_errs)),
             "region": "joint box shrunk by 10% per side (where tasks are generated)"}

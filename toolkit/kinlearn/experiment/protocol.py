@@ -12,7 +12,8 @@ is reached the next one follows from where the arm is; after a failed task the a
 the next task's start posture (with ``train_from_start`` every task starts from its own start
 posture). Test: learning off, each task of the fixed test set from its
 start posture; metrics gr, pe, ae_deg, steps (kinlearn.metrics) and jac_err (mean relative
-Frobenius error of the Jacobian used against Pinocchio along the test trajectories).
+Frobenius error of the Jacobian used against Pinocchio along the test trajectories) and
+dir_err_deg (the direction error of its inverse there, kinlearn.jacobian_metrics).
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from kinlearn.jacobian_metrics import direction_error_deg
 from kinlearn.learning.types import FloatArray
 from kinlearn.metrics import aggregate, task_metrics
 from kinlearn.scenario import ProtocolConfig
@@ -48,8 +50,8 @@ class Command:
     reset: FloatArray | None = None
 
 
-CURVE_FIELDS = ("train_step", "gr", "pe", "ae_deg", "steps", "n_rfs", "jac_err", "train_gr",
-                "train_tasks")
+CURVE_FIELDS = ("train_step", "gr", "pe", "ae_deg", "steps", "n_rfs", "jac_err", "dir_err_deg",
+                "train_gr", "train_tasks")
 
 
 def _norm(a: FloatArray) -> float:
@@ -99,6 +101,7 @@ class ProtocolMachine:
         self._test_i = 0
         self._results: list[dict[str, float]] = []
         self._errs: list[float] = []
+        self._dir_errs: list[float] = []
 
     # -- the two entry points -------------------------------------------------------------
     def start(self) -> Command:
@@ -150,7 +153,7 @@ class ProtocolMachine:
     def _begin_test(self) -> Command:
         self.mode = "test"
         self._test_i = 0
-        self._results, self._errs = [], []
+        self._results, self._errs, self._dir_errs = [], [], []
         return self._start_test_task()
 
     def _start_test_task(self) -> Command:
@@ -170,6 +173,7 @@ class ProtocolMachine:
             self._steps += 1
         self._xs.append(x.copy())
         self._errs.append(_rel_err(J_used, J_true))
+        self._dir_errs.append(direction_error_deg(J_used, J_true))
         reached = bool(_norm(p - task.p_target) < cfg.goal_threshold)
         if not reached and self._steps < cfg.step_limit:
             return Command(task.x_target, (self._steps + 1) * self.dt, False)
@@ -182,6 +186,7 @@ class ProtocolMachine:
     def _end_test(self) -> Command:
         row = {"train_step": self.train_step, **aggregate(self._results),
                "n_rfs": int(self.n_rfs()), "jac_err": float(np.mean(self._errs)),
+               "dir_err_deg": float(np.mean(self._dir_errs)),
                "train_gr": 100.0 * self._train_reached / max(self._train_tasks, 1),
                "train_tasks": self._train_tasks}
         self._train_reached = self._train_tasks = 0

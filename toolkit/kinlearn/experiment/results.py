@@ -13,7 +13,7 @@ import numpy as np
 from kinlearn.experiment.protocol import CURVE_FIELDS
 from kinlearn.learning.persistence import atomic_write_bytes
 
-METRICS = ("gr", "pe", "ae_deg", "steps", "n_rfs", "jac_err")
+METRICS = ("gr", "pe", "ae_deg", "steps", "n_rfs", "jac_err", "dir_err_deg")
 
 
 def run_dir(out: Path, index: int) -> Path:

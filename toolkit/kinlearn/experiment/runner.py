@@ -322,13 +322,14 @@ def _resolve(args: argparse.Namespace, name: str) -> tuple[Scenario, Path]:
 def print_table(summary: dict[str, Any], title: str = "") -> None:
     """The final metrics: median [min, max] over runs."""
     med, lo, hi = summary["median"], summary["min"], summary["max"]
-    units = {"gr": "%", "pe": "%", "ae_deg": "deg", "steps": "", "n_rfs": "", "jac_err": ""}
+    units = {"gr": "%", "pe": "%", "ae_deg": "deg", "steps": "", "n_rfs": "", "jac_err": "",
+             "dir_err_deg": "deg"}
     if title:
         print(title)
-    print(f"{'metric':<8} {'median':>10} {'min':>10} {'max':>10}  unit")
-    for m in ("gr", "pe", "ae_deg", "steps", "n_rfs", "jac_err"):
+    print(f"{'metric':<11} {'median':>10} {'min':>10} {'max':>10}  unit")
+    for m in units:
         if m in med:
-            print(f"{m:<8} {med[m]:>10.4g} {lo[m]:>10.4g} {hi[m]:>10.4g}  {units[m]}")
+            print(f"{m:<11} {med[m]:>10.4g} {lo[m]:>10.4g} {hi[m]:>10.4g}  {units[m]}")
     print(f"runs: {len(summary['runs'])}")
 
 
