@@ -76,3 +76,15 @@ def test_compiled_and_plain_python_agree():
         J, Jh = rng.standard_normal((3, 7)), rng.standard_normal((3, 7))
         assert direction_error_deg(Jh, J) == pytest.approx(_mean_angle_py(Jh, J, task_directions(3)),
                                                            rel=1e-12)
+
+
+def test_bench_learner_reports_both_jacobian_errors(tmp_path):
+    import json
+
+    from kinlearn.cli import main
+
+    out = tmp_path / "bench.json"
+    assert main(["bench", "learner", "linear", "--samples", "300", "--warmup", "300",
+                 "--repeats", "1", "--json", str(out)]) == 0
+    data = json.loads(out.read_text())
+    assert data["jac_err"] > 0 and 0.0 < data["dir_err_deg"] < 90.0

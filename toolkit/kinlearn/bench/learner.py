@@ -10,6 +10,7 @@ import numpy as np
 
 from kinlearn.bench.common import machine_info, pin_one_core, summarize
 from kinlearn.cli_util import parse_overrides
+from kinlearn.jacobian_metrics import direction_error_deg
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.learning import create, discover
 from kinlearn.robots import load_robot
@@ -56,7 +57,9 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         cpu_rates.append(len(chunk) / max(time.process_time() - c0, 1e-9))
     rng = np.random.default_rng(args.seed + 2)
     qs = rng.uniform(robot.lower, robot.upper, size=(500, robot.n_joints))
-    errs = [relative_error(learner.jacobian(q), tk.jacobian(q)) for q in qs]
+    pairs = [(learner.jacobian(q), tk.jacobian(q)) for q in qs]
+    errs = [relative_error(Jh, J) for Jh, J in pairs]
+    dir_errs = [direction_error_deg(Jh, J) for Jh, J in pairs]
     info = discover().get(args.name)
     return {
         "benchmark": "learner",
@@ -74,6 +77,9 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         "jac_err": float(np.mean(errs)),
         "jac_err_median": float(np.median(errs)),
         "jac_err_note": "mean relative Frobenius error vs Pinocchio at 500 uniform random q",
+        "dir_err_deg": float(np.mean(dir_errs)),
+        "dir_err_deg_note": "mean direction error of the learned J's inverse, angle(J J_hat^+ e, "
+                            "e), at the same q (kinlearn.jacobian_metrics)",
         "plugin_distribution": info.distribution,
         **machine_info([info.distribution]),
     }
