@@ -24,6 +24,12 @@ def test_drake_and_direct_engines_give_the_same_numbers(name):
                                       b.parts.source.learner.jacobian(q))
 
 
+def test_both_engines_agree_when_every_training_task_starts_from_its_posture():
+    sc = _short("arm7-cartesian-linear", **{"protocol.train_from_start": True})
+    a, b = run_direct(sc, seed=4), run_drake(sc, seed=4)
+    assert a.curve == b.curve and a.final["train_tasks"] > 0
+
+
 def test_qp_controller_runs_in_the_diagram():
     sc = _short("arm7-cartesian-analytic", **{"controller.kind": "qp"})
     assert run_drake(sc, seed=0).final["gr"] == 100.0
