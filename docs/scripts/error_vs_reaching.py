@@ -59,17 +59,21 @@ def main(argv: list[str] | None = None) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), sharey=True)
-    for label, pts in data.items():
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), sharey=True)
+    colors = plt.cm.tab20(np.linspace(0, 1, 20))
+    markers = "o^sDv<>p"
+    for i, (label, pts) in enumerate(data.items()):
         ae = [p["ae_deg"] for p in pts]
         for ax, key in zip(axes, ("jac_err", "dir_err_deg")):
-            ax.scatter([p[key] for p in pts], ae, s=14, alpha=0.7, label=label)
+            ax.scatter([p[key] for p in pts], ae, s=16, alpha=0.75, label=label,
+                       color=colors[(2 * i) % 20 if i < 10 else (2 * i + 1) % 20],
+                       marker=markers[i % len(markers)])
     axes[0].set_xlabel("jac_err (relative Frobenius error of J)")
     axes[1].set_xlabel("dir_err_deg (direction error of J's inverse) [deg]")
     axes[0].set_ylabel("AE [deg]")
     for ax in axes:
         ax.grid(alpha=0.3)
-    axes[1].legend(fontsize=8)
+    axes[1].legend(fontsize=7, ncol=2)
     fig.suptitle("one point per run: reaching against the two Jacobian errors", fontsize=10)
     fig.tight_layout()
     fig.savefig(args.out, dpi=110)
