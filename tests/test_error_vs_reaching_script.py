@@ -1,23 +1,12 @@
 """docs/scripts/error_vs_reaching.py reads results folders and retest files alike."""
 
-import importlib.util
 import json
-from pathlib import Path
 
 import pytest
 
-SCRIPT = Path(__file__).parents[1] / "docs" / "scripts" / "error_vs_reaching.py"
 
-
-def _module():
-    spec = importlib.util.spec_from_file_location("error_vs_reaching", SCRIPT)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-def test_points_from_a_folder_and_a_retest_file_and_the_figure(tmp_path, capsys):
-    mod = _module()
+def test_points_from_a_folder_and_a_retest_file_and_the_figure(doc_script, tmp_path, capsys):
+    mod = doc_script("error_vs_reaching")
     folder = tmp_path / "run"
     folder.mkdir()
     finals = [{"gr": 100, "ae_deg": 10 + i, "jac_err": 0.3, "dir_err_deg": 20 + i} for i in range(3)]

@@ -1,24 +1,12 @@
 """docs/scripts/smoothed_jacobian.py: the smoothing error of the true Jacobian under a kernel."""
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.robots import load_robot
 
-SCRIPT = Path(__file__).parents[1] / "docs" / "scripts" / "smoothed_jacobian.py"
 
-
-def _module():
-    spec = importlib.util.spec_from_file_location("smoothed_jacobian", SCRIPT)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-def test_smoothing_error_vanishes_for_a_narrow_kernel_and_grows_with_its_width():
-    mod = _module()
+def test_smoothing_error_vanishes_for_a_narrow_kernel_and_grows_with_its_width(doc_script):
+    mod = doc_script("smoothed_jacobian")
     robot = load_robot("arm7")
     tk = TaskKinematics.of(robot, "cartesian")
     lo, hi = robot.lower, robot.upper
@@ -30,7 +18,7 @@ def test_smoothing_error_vanishes_for_a_narrow_kernel_and_grows_with_its_width()
     assert 1e-3 < errs[1] < 0.1
 
 
-def test_the_script_prints_every_kernel_for_both_task_spaces(capsys):
-    _module().main(["--postures", "3", "--offsets", "10"])
+def test_the_script_prints_every_kernel_for_both_task_spaces(doc_script, capsys):
+    doc_script("smoothed_jacobian").main(["--postures", "3", "--offsets", "10"])
     lines = capsys.readouterr().out.splitlines()
     assert len(lines) == 6 and all("median relative error" in line for line in lines)
