@@ -19,10 +19,11 @@ def test_results_folder_layout_and_resume(tmp_path, capsys):
     summary = json.loads((out / "summary.json").read_text())
     assert set(summary) == {"scenario", "runs", "median", "q25", "q75", "min", "max"}
     assert [r["seed"] for r in summary["runs"]] == [0, 1]
-    for m in ("gr", "pe", "ae_deg", "steps", "n_rfs", "jac_err"):
+    for m in ("gr", "pe", "ae_deg", "steps", "n_rfs", "jac_err", "dir_err_deg"):
         assert m in summary["median"]
     curve = read_curve(out / "runs" / "000" / "curve.csv")
     assert list(curve["train_step"]) == [100.0, 200.0]
+    assert all(0.0 < v < 90.0 for v in curve["dir_err_deg"])
     assert load(out / "runs" / "001" / "model.npz").name == "linear"
     assert (out / "figures" / "final_boxplots.png").is_file()
     assert (out / "figures" / "learning_curves.png").is_file()
@@ -60,3 +61,18 @@ def test_console_script_lists_learners_and_robots():
                          text=True, check=True).stdout
     for name in ("arm7", "planar2", "icub-left-arm", "icub-left-arm-neck", "panda", "ur5"):
         assert name in out
+
+
+def test_report_draws_folders_written_before_dir_err_was_recorded(tmp_path):
+    from kinlearn.experiment.report import make_figures
+
+    out = tmp_path / "old"
+    assert main(["run", "arm7-cartesian-linear", "--runs", "1", "--out", str(out), *FAST]) == 0
+    csv_path = out / "runs" / "000" / "curve.csv"
+    header, *rows = csv_path.read_text().splitlines()
+    drop = header.split(",").index("dir_err_deg")
+    csv_path.write_text("\n".join(",".join(c for i, c in enumerate(line.split(",")) if i != drop)
+                                  for line in [header, *rows]) + "\n")
+    assert "dir_err_deg" not in read_curve(csv_path)
+    (out / "figures" / "learning_curves.png").unlink()
+    assert out / "figures" / "learning_curves.png" in make_figures(out)

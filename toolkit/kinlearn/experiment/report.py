@@ -16,6 +16,7 @@ from kinlearn.learning.persistence import atomic_write_bytes
 
 LABELS = {"gr": "goals reached [%]", "pe": "path efficiency [%]", "ae_deg": "angular error [deg]",
           "steps": "steps per task", "n_rfs": "receptive fields", "jac_err": "Jacobian error",
+          "dir_err_deg": "direction error of J's inverse [deg]",
           "train_gr": "online GR (training) [%]"}
 
 
@@ -58,8 +59,12 @@ def make_figures(out: Path) -> list[Path]:
     if curves:
         n = min(len(c["train_step"]) for c in curves)
         x = curves[0]["train_step"][:n] / 1000.0
-        keys = ("gr", "pe", "ae_deg", "jac_err", "n_rfs", "train_gr")
-        fig, axes = plt.subplots(2, 3, figsize=(12, 6))
+        keys = [k for k in ("gr", "pe", "ae_deg", "steps", "jac_err", "dir_err_deg", "n_rfs",
+                            "train_gr") if all(k in c for c in curves)]   # older folders: no dir_err
+        cols = -(-len(keys) // 2)
+        fig, axes = plt.subplots(2, cols, figsize=(4 * cols, 6), squeeze=False)
+        for ax in axes.ravel()[len(keys):]:
+            ax.set_visible(False)
         for ax, m in zip(axes.ravel(), keys):
             Y = np.array([c[m][:n] for c in curves])
             ax.fill_between(x, Y.min(0), Y.max(0), alpha=0.25, label="min-max")
