@@ -1,4 +1,5 @@
-"""How well a learned Jacobian serves inverse control: the direction error of its inverse.
+"""How well a learned Jacobian serves inverse control: its relative error and the direction
+error of its inverse.
 
 The protocol's ``jac_err`` (relative Frobenius error |J_hat - J| / |J|) weighs an error by the
 size of the entry it sits in, so it is dominated by the strong directions of J (the big joints'
@@ -22,13 +23,21 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable, Iterable
 from functools import lru_cache
 
 import numpy as np
 
 from kinlearn.learning.types import FloatArray
 
-__all__ = ["direction_error_deg", "task_directions"]
+__all__ = ["direction_error_deg", "errors_at", "relative_error", "task_directions"]
+
+
+def relative_error(J_hat: FloatArray, J: FloatArray) -> float:
+    """Relative Frobenius error |J_hat - J|_F / |J|_F (absolute if J is zero)."""
+    den = float(np.linalg.norm(J))
+    num = float(np.linalg.norm(J_hat - J))
+    return num / den if den > 0 else num
 
 
 @lru_cache(maxsize=8)
@@ -63,6 +72,15 @@ def direction_error_deg(J_hat: FloatArray, J: FloatArray) -> float:
     if J_hat.shape != J.shape or J.ndim != 2:
         raise ValueError(f"J_hat {J_hat.shape} and J {J.shape} must be equal 2-D shapes")
     return float(_mean_angle(J_hat, J, task_directions(J.shape[0])))
+
+
+def errors_at(jacobian: Callable[[FloatArray], FloatArray], truth: Callable[[FloatArray], FloatArray],
+              postures: Iterable[FloatArray]) -> tuple[FloatArray, FloatArray]:
+    """Per posture q: the relative Frobenius error of ``jacobian(q)`` against ``truth(q)`` and
+    :func:`direction_error_deg`; two arrays of shape (number of postures,)."""
+    pairs = [(jacobian(q), truth(q)) for q in postures]
+    return (np.array([relative_error(Jh, J) for Jh, J in pairs]),
+            np.array([direction_error_deg(Jh, J) for Jh, J in pairs]))
 
 
 def _mean_angle_py(J_hat: FloatArray, J: FloatArray, E: FloatArray) -> float:

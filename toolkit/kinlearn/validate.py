@@ -8,11 +8,10 @@ from typing import Any
 import numpy as np
 
 from kinlearn.errors import ConfigError
-from kinlearn.jacobian_metrics import direction_error_deg
+from kinlearn.jacobian_metrics import errors_at
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.learning import load, read_header
 from kinlearn.robots import from_urdf, load_robot
-from kinlearn.testing.streams import relative_error
 
 
 def validate_model(path: str | Path, *, robot: str | None = None, task_space: str | None = None,
@@ -56,9 +55,8 @@ def validate_model(path: str | Path, *, robot: str | None = None, task_space: st
     rng = np.random.default_rng(seed)
     lo, hi = model.spec.lower, model.spec.upper
     inner = (lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo))
-    pairs = [(model.jacobian(q), tk.jacobian(q)) for q in rng.uniform(*inner, size=(n, r.n_joints))]
-    errs = np.array([relative_error(Jh, J) for Jh, J in pairs])
-    dir_errs = np.array([direction_error_deg(Jh, J) for Jh, J in pairs])
+    errs, dir_errs = errors_at(model.jacobian, tk.jacobian,
+                               rng.uniform(*inner, size=(n, r.n_joints)))
     return {"model": str(path), "learner": header["plugin"], "robot": robot_name,
             "task_space": kind, "n_rfs": model.n_rfs, "test_postures": n,
             "jac_err_mean": float(errs.mean()), "jac_err_median": float(np.median(errs)),

@@ -10,11 +10,11 @@ import numpy as np
 
 from kinlearn.bench.common import machine_info, pin_one_core, summarize
 from kinlearn.cli_util import parse_overrides
-from kinlearn.jacobian_metrics import direction_error_deg
+from kinlearn.jacobian_metrics import errors_at
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.learning import create, discover
 from kinlearn.robots import load_robot
-from kinlearn.testing.streams import TaskPositions, kinematic_stream, relative_error
+from kinlearn.testing.streams import TaskPositions, kinematic_stream
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -57,9 +57,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         cpu_rates.append(len(chunk) / max(time.process_time() - c0, 1e-9))
     rng = np.random.default_rng(args.seed + 2)
     qs = rng.uniform(robot.lower, robot.upper, size=(500, robot.n_joints))
-    pairs = [(learner.jacobian(q), tk.jacobian(q)) for q in qs]
-    errs = [relative_error(Jh, J) for Jh, J in pairs]
-    dir_errs = [direction_error_deg(Jh, J) for Jh, J in pairs]
+    errs, dir_errs = errors_at(learner.jacobian, tk.jacobian, qs)
     info = discover().get(args.name)
     return {
         "benchmark": "learner",

@@ -25,6 +25,9 @@ from kinlearn.metrics import METRICS
 from kinlearn.scenario import load_scenario
 
 
+COLUMNS = (*METRICS, "jac_err", "dir_err_deg")
+"""The metrics of each retest row and of the medians."""
+
 def saved_models(results: Path) -> list[tuple[int, Path]]:
     """(run index, model path) of every run with a saved model, in run order."""
     runs = results / "runs"
@@ -105,9 +108,9 @@ def retest(results: str | Path, test_seeds: Sequence[int], *,
                     "protocol.train_steps": 0, "protocol.test_seed": int(ts)})
                 final = run_direct(sc, sc.seed + index).final
                 rows.append({"run": index, "test_seed": int(ts),
-                             **{k: final[k] for k in (*METRICS, "jac_err", "dir_err_deg")}})
+                             **{k: final[k] for k in COLUMNS}})
     medians = {int(ts): {k: float(np.median([r[k] for r in rows if r["test_seed"] == ts]))
-                         for k in (*METRICS, "jac_err", "dir_err_deg")} for ts in test_seeds}
+                         for k in COLUMNS} for ts in test_seeds}
     return {"results": str(folder), "scenario": sc.name if rows else "", "rows": rows,
             "overrides": dict(overrides or {}), "learner_params": dict(learner_params or {}),
             "median_by_test_seed": medians}

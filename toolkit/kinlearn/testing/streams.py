@@ -6,6 +6,7 @@ from collections.abc import Iterator
 
 import numpy as np
 
+from kinlearn.jacobian_metrics import relative_error  # noqa: F401 - kinlearn.testing's name
 from kinlearn.learning.types import FloatArray, LearnerSpec, Sample
 
 
@@ -67,9 +68,3 @@ def kinematic_stream(kin: object, spec: LearnerSpec, n: int, seed: int = 1,
         x, J = kin.position_jacobian(q)  # type: ignore[attr-defined]
         yield Sample(q=q, dq=dq, x=x, dx=J @ dq)
 
-
-def relative_error(J_hat: FloatArray, J: FloatArray) -> float:
-    """Relative Frobenius error |J_hat - J|_F / |J|_F (absolute if J is zero)."""
-    den = float(np.linalg.norm(J))
-    num = float(np.linalg.norm(J_hat - J))
-    return num / den if den > 0 else num
