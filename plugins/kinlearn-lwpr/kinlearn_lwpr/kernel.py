@@ -8,7 +8,7 @@ import numba
 import numpy as np
 
 from kinlearn_lwpr.compiled import entry, helper
-from kinlearn_lwpr.layout import BISQUARE, GAUSSIAN, K_CENTER, K_DDIAG, M_CHOL
+from kinlearn_lwpr.layout import BISQUARE, GAUSSIAN, K_CENTER, K_DDIAG, M_CHOL, TRUST
 
 
 @numba.njit(cache=True, inline="always")
@@ -112,6 +112,75 @@ def active_set(kern: np.ndarray, metric: np.ndarray, d: int, count: int, diag_on
             dist[na] = q
             na += 1
     return na
+
+
+@helper
+def relative_set(kern: np.ndarray, metric: np.ndarray, scal: np.ndarray, d: int, count: int,
+                 diag_only: bool, kind: int, z: np.ndarray, cut: float, idx: np.ndarray,
+                 dist: np.ndarray) -> tuple[int, float]:
+    """The RFs of output d activated above ``cut`` times the largest trustworthy activation.
+
+    One pass computes every RF's squared distance (no early exit, the minimum must be
+    exact); d_t is the smallest among the trustworthy RFs, w_t = w(d_t), and the set is
+    every RF with w > cut * w_t, i.e. d below the distance where w falls to cut * w_t
+    (Gaussian: d < d_t - 2 ln cut). Near a trained RF (w_t about 1) this is the absolute
+    rule w > cut; away from the trained region it keeps the same relative truncation of
+    the weighted mean instead of dropping every RF.
+
+    Args:
+        kern: as in :func:`active_set`.
+        metric: as in :func:`active_set`.
+        scal: (n_out, cap, N_SCAL) per-RF scalars (its TRUST flag is read).
+        d: output dimension.
+        count: RFs in use in output d.
+        diag_only: D is diagonal.
+        kind: kernel (``GAUSSIAN`` or ``BISQUARE``).
+        z: kernel input, (n,).
+        cut: relative cutoff in [0, 1).
+        idx: output, slots of the RFs in the set (>= count,).
+        dist: output, their squared distances (>= count,).
+
+    Returns:
+        (size of the set, the absolute activation threshold cut * w_t); (0, 0) when no
+        trustworthy RF has a non-zero activation.
+    """
+    n = z.shape[0]
+    if diag_only:
+        for k in range(count):
+            dist[k] = 0.0
+        for i in range(n):
+            zi = z[i]
+            for k in range(count):
+                a = zi - kern[d, K_CENTER, i, k]
+                dist[k] += kern[d, K_DDIAG, i, k] * a * a
+    else:
+        for k in range(count):
+            q = 0.0
+            for i in range(n):
+                a = 0.0
+                for j in range(i, n):
+                    a += metric[d, k, M_CHOL, tri(n, i, j)] * (z[j] - kern[d, K_CENTER, j, k])
+                q += a * a
+            dist[k] = q
+    d_t = np.inf
+    for k in range(count):
+        if scal[d, k, TRUST] != 0.0 and dist[k] < d_t:
+            d_t = dist[k]
+    if d_t == np.inf:
+        return 0, 0.0
+    w_t = activation(kind, d_t)[0]
+    if w_t <= 0.0:
+        return 0, 0.0
+    w_floor = cut * w_t
+    limit = distance_limit(kind, w_floor) if w_floor > 0.0 else np.inf
+    na = 0
+    for k in range(count):
+        q = dist[k]
+        if q <= limit:
+            idx[na] = k
+            dist[na] = q
+            na += 1
+    return na, w_floor
 
 
 @helper

@@ -121,7 +121,8 @@ C_CENTERED = 13     # 1: local models with intercept on mean-zero inputs (zeroth
 C_W_UPDATE = 14     # RFs activated above this are updated (library: 0.001)
 C_CUTOFF = 15       # prediction cutoff
 C_INIT_NREG = 16    # projections of a new RF (from init_D)
-N_CFG = 17
+C_RELATIVE = 17     # 1: the cutoff is relative to the query's largest trustworthy activation
+N_CFG = 18
 
 GAUSSIAN = 0
 BISQUARE = 1

@@ -45,6 +45,7 @@ def config_vector(params: LwprParams, centered: bool, n: int) -> FloatArray:
     cfg[L.C_CENTERED] = float(centered)
     cfg[L.C_W_UPDATE] = L.W_UPDATE
     cfg[L.C_CUTOFF] = params.cutoff
+    cfg[L.C_RELATIVE] = float(params.cutoff_mode == "relative")
     return cfg
 
 

@@ -56,6 +56,12 @@ class LwprParams:
         kernel: ``"gaussian"`` w = exp(-d/2) or ``"bisquare"`` w = (1 - d/4)^2 on d = dx^T D dx.
         cutoff: RFs activated below this are ignored in predictions [0..1]
             (the library's ``lwpr_predict`` cutoff, 0.001 in its examples).
+        cutoff_mode: ``"absolute"``: the RFs with w > cutoff, the library's rule (an output
+            with none, at a query off the trained region, predicts 0 with a zero Jacobian
+            row). ``"relative"``: the RFs with w > cutoff * w_t, w_t the query's largest
+            activation of a trustworthy RF of that output (beyond the library): near a
+            trained RF (w_t about 1) the same set, elsewhere the same relative truncation
+            of the weighted mean instead of none, so the nearest RFs answer.
         norm_in: input normalization: inputs are divided by these (one per input,
             or empty for 1). Units of the (normalized joint or raw) input.
         joint_units: Jacobian learners only: the joint coordinates before ``norm_in``.
@@ -91,6 +97,7 @@ class LwprParams:
     init_S2: float = 1e-10
     kernel: Literal["gaussian", "bisquare"] = "gaussian"
     cutoff: float = 0.001
+    cutoff_mode: Literal["absolute", "relative"] = "absolute"
     norm_in: tuple[float, ...] = ()
     joint_units: Literal["range", "rad"] = "range"
     norm_out: tuple[float, ...] = ()
@@ -109,6 +116,8 @@ class LwprParams:
             raise bad("joint_units", "'range' or 'rad'")
         if self.kernel not in ("gaussian", "bisquare"):
             raise bad("kernel", "'gaussian' or 'bisquare'")
+        if self.cutoff_mode not in ("absolute", "relative"):
+            raise bad("cutoff_mode", "'absolute' or 'relative'")
         for name in ("init_D", "init_alpha", "meta_rate", "init_S2"):
             if not getattr(self, name) > 0:
                 raise bad(name, "a positive number")
