@@ -5,6 +5,10 @@
   they never allocate: scratch space comes from a
   :class:`kinlearn_lwpr.workspace.Workspace`.
 * :data:`helper` -- the per-RF pieces, inlined into the entries.
+* :data:`outlined` -- a piece called once per output and query whose body, inlined
+  into every pass that may call it, slowed the hot loops (the relative cutoff's set,
+  :func:`kinlearn_lwpr.kernel.relative_set`: inlined, ``kinlearn bench learner lwpr``
+  lost 10-15 % even with the rule off).
 
 Why: Numba increments and decrements the reference count of the array
 arguments of every (inlined) function body with atomic instructions, and
@@ -22,3 +26,4 @@ import numba
 entry = numba.njit(cache=True, error_model="numpy", _nrt=False,  # type: ignore[call-overload]
                    fastmath={"contract"})
 helper = numba.njit(cache=True, error_model="numpy", inline="always", fastmath={"contract"})
+outlined = numba.njit(cache=True, error_model="numpy", fastmath={"contract"})

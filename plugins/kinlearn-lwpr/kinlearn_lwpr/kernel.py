@@ -7,7 +7,7 @@ import math
 import numba
 import numpy as np
 
-from kinlearn_lwpr.compiled import entry, helper
+from kinlearn_lwpr.compiled import entry, helper, outlined
 from kinlearn_lwpr.layout import BISQUARE, GAUSSIAN, K_CENTER, K_DDIAG, M_CHOL, TRUST
 
 
@@ -114,7 +114,7 @@ def active_set(kern: np.ndarray, metric: np.ndarray, d: int, count: int, diag_on
     return na
 
 
-@helper
+@outlined
 def relative_set(kern: np.ndarray, metric: np.ndarray, scal: np.ndarray, d: int, count: int,
                  diag_only: bool, kind: int, z: np.ndarray, cut: float, idx: np.ndarray,
                  dist: np.ndarray) -> tuple[int, float]:
