@@ -56,6 +56,41 @@ def distance_limit(kind: int, w_floor: float) -> float:
 
 
 @helper
+def diag_distances(kern: np.ndarray, d: int, count: int, z: np.ndarray, dist: np.ndarray) -> None:
+    """dist[k] = (z - c_k)^T D_k (z - c_k) of every RF k < count of output d, D_k diagonal.
+
+    Vectorized over the RFs: the centers and diag(D) of one input are contiguous.
+    """
+    for k in range(count):
+        dist[k] = 0.0
+    for i in range(z.shape[0]):
+        zi = z[i]
+        for k in range(count):
+            a = zi - kern[d, K_CENTER, i, k]
+            dist[k] += kern[d, K_DDIAG, i, k] * a * a
+
+
+@helper
+def full_distance(kern: np.ndarray, metric: np.ndarray, d: int, k: int, z: np.ndarray,
+                  limit: float) -> float:
+    """|M (z - c)|^2 of RF (d, k), D = M^T M with M upper triangular.
+
+    Stops as soon as the partial sum exceeds ``limit`` (the result is then only known to
+    be above it).
+    """
+    n = z.shape[0]
+    q = 0.0
+    for i in range(n):
+        a = 0.0
+        for j in range(i, n):
+            a += metric[d, k, M_CHOL, tri(n, i, j)] * (z[j] - kern[d, K_CENTER, j, k])
+        q += a * a
+        if q > limit:
+            break
+    return q
+
+
+@helper
 def active_set(kern: np.ndarray, metric: np.ndarray, d: int, count: int, diag_only: bool,
                z: np.ndarray, limit: float, idx: np.ndarray, dist: np.ndarray) -> int:
     """The RFs of output d whose squared distance d = (z - c)^T D (z - c) is <= limit.
@@ -79,16 +114,8 @@ def active_set(kern: np.ndarray, metric: np.ndarray, d: int, count: int, diag_on
     Returns:
         The size of the set.
     """
-    n = z.shape[0]
     if diag_only:
-        # vectorized over the RFs: the centers and diag(D) of one input are contiguous
-        for k in range(count):
-            dist[k] = 0.0
-        for i in range(n):
-            zi = z[i]
-            for k in range(count):
-                a = zi - kern[d, K_CENTER, i, k]
-                dist[k] += kern[d, K_DDIAG, i, k] * a * a
+        diag_distances(kern, d, count, z, dist)
         na = 0
         for k in range(count):
             q = dist[k]
@@ -99,14 +126,7 @@ def active_set(kern: np.ndarray, metric: np.ndarray, d: int, count: int, diag_on
         return na
     na = 0
     for k in range(count):
-        q = 0.0
-        for i in range(n):  # D = M^T M with M upper triangular: d = |M (z - c)|^2
-            a = 0.0
-            for j in range(i, n):
-                a += metric[d, k, M_CHOL, tri(n, i, j)] * (z[j] - kern[d, K_CENTER, j, k])
-            q += a * a
-            if q > limit:
-                break
+        q = full_distance(kern, metric, d, k, z, limit)
         if q <= limit:
             idx[na] = k
             dist[na] = q
@@ -144,24 +164,11 @@ def relative_set(kern: np.ndarray, metric: np.ndarray, scal: np.ndarray, d: int,
         (size of the set, the absolute activation threshold cut * w_t); (0, 0) when no
         trustworthy RF has a non-zero activation.
     """
-    n = z.shape[0]
     if diag_only:
-        for k in range(count):
-            dist[k] = 0.0
-        for i in range(n):
-            zi = z[i]
-            for k in range(count):
-                a = zi - kern[d, K_CENTER, i, k]
-                dist[k] += kern[d, K_DDIAG, i, k] * a * a
+        diag_distances(kern, d, count, z, dist)
     else:
         for k in range(count):
-            q = 0.0
-            for i in range(n):
-                a = 0.0
-                for j in range(i, n):
-                    a += metric[d, k, M_CHOL, tri(n, i, j)] * (z[j] - kern[d, K_CENTER, j, k])
-                q += a * a
-            dist[k] = q
+            dist[k] = full_distance(kern, metric, d, k, z, np.inf)
     d_t = np.inf
     for k in range(count):
         if scal[d, k, TRUST] != 0.0 and dist[k] < d_t:
@@ -220,14 +227,7 @@ def cached_set(kern: np.ndarray, metric: np.ndarray, d: int, diag_only: bool, z:
     na = 0
     for c in range(n_cand):
         k = cand[d, c]
-        q = 0.0
-        for i in range(n):
-            a = 0.0
-            for j in range(i, n):
-                a += metric[d, k, M_CHOL, tri(n, i, j)] * (z[j] - kern[d, K_CENTER, j, k])
-            q += a * a
-            if q > limit:
-                break
+        q = full_distance(kern, metric, d, k, z, limit)
         if q <= limit:
             idx[na] = k
             dist[na] = q

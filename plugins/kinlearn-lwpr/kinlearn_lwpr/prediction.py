@@ -60,6 +60,23 @@ def cutoff_limit(cfg: np.ndarray) -> float:
 
 
 @helper
+def _support(kern: np.ndarray, metric: np.ndarray, scal: np.ndarray, count: np.ndarray,
+             kind: int, diag_only: bool, d: int, z: np.ndarray, limit: float, cut: float,
+             relative: bool, idx: np.ndarray, dist: np.ndarray, cand: np.ndarray,
+             n_cand: np.ndarray, cand_z: np.ndarray) -> tuple[int, float]:
+    """The query's RFs of output d and the activation they must exceed.
+
+    ``relative``: :func:`kinlearn_lwpr.kernel.relative_set`; else the RFs within ``limit``
+    (:func:`kinlearn_lwpr.kernel.query_set`) and the threshold ``cut`` itself.
+    """
+    if relative:
+        return relative_set(kern, metric, scal, d, count[d], diag_only, kind, z, cut, idx, dist)
+    n_act = query_set(kern, metric, d, count[d], diag_only, z, limit, cand, n_cand, cand_z,
+                      idx, dist)
+    return n_act, cut
+
+
+@helper
 def _predict_pass(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.ndarray,
                   scal: np.ndarray, count: np.ndarray, kind: int, diag_only: bool,
                   centered: bool, d: int, z: np.ndarray, u: np.ndarray, with_conf: bool,
@@ -80,12 +97,8 @@ def _predict_pass(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec:
     sum_wyy = 0.0
     sum_conf = 0.0
     w_max = 0.0
-    if relative:
-        n_act, cut = relative_set(kern, metric, scal, d, count[d], diag_only, kind, z, cut,
-                                  idx, dist)
-    else:
-        n_act = query_set(kern, metric, d, count[d], diag_only, z, limit, cand, n_cand,
-                          cand_z, idx, dist)
+    n_act, cut = _support(kern, metric, scal, count, kind, diag_only, d, z, limit, cut, relative,
+                          idx, dist, cand, n_cand, cand_z)
     for a in range(n_act):
         k = idx[a]
         w = activation(kind, dist[a])[0]
@@ -194,12 +207,8 @@ def _jacobian_pass(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec
     for i in range(n):
         sum_dw[i] = 0.0
         acc[i] = 0.0
-    if relative:
-        n_act, cut = relative_set(kern, metric, scal, d, count[d], diag_only, kind, z, cut,
-                                  idx, dist)
-    else:
-        n_act = query_set(kern, metric, d, count[d], diag_only, z, limit, cand, n_cand,
-                          cand_z, idx, dist)
+    n_act, cut = _support(kern, metric, scal, count, kind, diag_only, d, z, limit, cut, relative,
+                          idx, dist, cand, n_cand, cand_z)
     for c in range(n_act):
         prefetch_query(rfvec, scal, d, idx[c])
     for c in range(n_act):
@@ -295,12 +304,8 @@ def _slopes_pass(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: 
     sum_w = 0.0
     for i in range(n):
         J_out[d, i] = 0.0
-    if relative:
-        n_act, cut = relative_set(kern, metric, scal, d, count[d], diag_only, kind, z, cut,
-                                  idx, dist)
-    else:
-        n_act = query_set(kern, metric, d, count[d], diag_only, z, limit, cand, n_cand,
-                          cand_z, idx, dist)
+    n_act, cut = _support(kern, metric, scal, count, kind, diag_only, d, z, limit, cut, relative,
+                          idx, dist, cand, n_cand, cand_z)
     for a in range(n_act):
         k = idx[a]
         w = activation(kind, dist[a])[0]

@@ -21,3 +21,19 @@ def planar2_samples() -> tuple[object, list[Sample]]:
         dq = rng.normal(scale=0.5, size=2)
         samples.append(Sample(q=q, dq=dq, x=x, dx=J @ dq))
     return robot, samples
+
+
+def _central_differences(f, q, h=1e-6):
+    """Central finite differences of f at q, one column per input."""
+    cols = []
+    for i in range(q.shape[0]):
+        e = np.zeros_like(q)
+        e[i] = h
+        cols.append((f(q + e) - f(q - e)) / (2 * h))
+    return np.stack(cols, axis=1)
+
+
+@pytest.fixture(scope="session")
+def fd_jacobian():
+    """``fd_jacobian(f, q, h=1e-6)``: the central finite-difference Jacobian of f at q."""
+    return _central_differences

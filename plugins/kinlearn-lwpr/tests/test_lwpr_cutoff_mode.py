@@ -9,15 +9,6 @@ from kinlearn_lwpr import LwprJacobian, LwprParams
 from kinlearn_lwpr import layout as L
 
 
-def _fd_jacobian(f, q, h=1e-6):
-    cols = []
-    for i in range(q.shape[0]):
-        e = np.zeros_like(q)
-        e[i] = h
-        cols.append((f(q + e) - f(q - e)) / (2 * h))
-    return np.stack(cols, axis=1)
-
-
 def _learner(robot, state=None, **params):
     learner = LwprJacobian(robot.spec(3, 0), LwprParams(**{"init_D": 4000.0, **params}))
     if state is not None:
@@ -60,11 +51,12 @@ def test_absolute_leaves_holes_that_relative_fills(trained, mode, planar2_sample
     assert np.median(errs) < 0.7, np.median(errs)
 
 
-def test_relative_jacobian_is_the_derivative_of_its_prediction_off_the_support(trained):
+def test_relative_jacobian_is_the_derivative_of_its_prediction_off_the_support(trained,
+                                                                              fd_jacobian):
     robot, state = trained
     relative = _learner(robot, state, cutoff_mode="relative")
     for q in _rim(robot, 10):
-        J_fd = _fd_jacobian(lambda p: relative.predict(p)[0], q)
+        J_fd = fd_jacobian(lambda p: relative.predict(p)[0], q)
         np.testing.assert_allclose(relative.jacobian(q), J_fd, rtol=1e-5, atol=1e-7)
 
 

@@ -12,15 +12,6 @@ def _trained(robot, samples, **params):
     return learner
 
 
-def _fd_jacobian(f, q, h=1e-6):
-    cols = []
-    for i in range(q.shape[0]):
-        e = np.zeros_like(q)
-        e[i] = h
-        cols.append((f(q + e) - f(q - e)) / (2 * h))
-    return np.stack(cols, axis=1)
-
-
 @pytest.mark.parametrize("params", [
     {"init_D": 200.0, "cutoff": 0.0},
     {"init_D": 200.0, "cutoff": 0.0, "diag_only": False},
@@ -28,14 +19,15 @@ def _fd_jacobian(f, q, h=1e-6):
     {"init_D": 200.0, "cutoff": 0.0, "kernel": "bisquare"},
     {"init_D": 200.0, "cutoff": 0.0, "min_D": 190.0},  # 15 of 27 RFs end at the bound
 ], ids=["diag", "full", "full-meta", "bisquare", "min_D"])
-def test_zeroth_order_jacobian_is_the_derivative_of_the_prediction(planar2_samples, params):
+def test_zeroth_order_jacobian_is_the_derivative_of_the_prediction(planar2_samples, params,
+                                                                    fd_jacobian):
     robot, samples = planar2_samples
     learner = _trained(robot, samples, **params)
     assert learner.n_rfs > 5  # several overlapping RFs: the weights' derivative matters
     rng = np.random.default_rng(0)
     for q in rng.uniform(robot.lower * 0.4, robot.upper * 0.4, size=(10, 2)):
         J = learner.jacobian(q)
-        J_fd = _fd_jacobian(lambda p: learner.predict(p)[0], q)
+        J_fd = fd_jacobian(lambda p: learner.predict(p)[0], q)
         np.testing.assert_allclose(J, J_fd, rtol=1e-5, atol=1e-7)
 
 
@@ -95,11 +87,11 @@ def test_first_order_skips_still_samples(planar2_samples):
     assert learner.n_rfs == 1
 
 
-def test_regressor_gradient_matches_finite_differences():
+def test_regressor_gradient_matches_finite_differences(fd_jacobian):
     rng = np.random.default_rng(4)
     reg = LwprRegressor(RegressionSpec(2, 1), LwprParams(init_D=20.0, cutoff=0.0))
     X = rng.uniform(-1, 1, size=(3000, 2))
     reg.learn_many(X, np.sin(2 * X[:, :1]) * X[:, 1:])
     for x in rng.uniform(-0.8, 0.8, size=(5, 2)):
-        np.testing.assert_allclose(reg.gradient(x), _fd_jacobian(reg.predict_one, x),
+        np.testing.assert_allclose(reg.gradient(x), fd_jacobian(reg.predict_one, x),
                                    rtol=1e-5, atol=1e-7)
