@@ -91,6 +91,20 @@ def full_distance(kern: np.ndarray, metric: np.ndarray, d: int, k: int, z: np.nd
 
 
 @helper
+def within(count: int, limit: float, idx: np.ndarray, dist: np.ndarray) -> int:
+    """Keep the RFs k < count with dist[k] <= limit: their slots in ``idx``, their distances
+    moved to the front of ``dist`` (in place, in order); returns how many."""
+    na = 0
+    for k in range(count):
+        q = dist[k]
+        if q <= limit:
+            idx[na] = k
+            dist[na] = q
+            na += 1
+    return na
+
+
+@helper
 def active_set(kern: np.ndarray, metric: np.ndarray, d: int, count: int, diag_only: bool,
                z: np.ndarray, limit: float, idx: np.ndarray, dist: np.ndarray) -> int:
     """The RFs of output d whose squared distance d = (z - c)^T D (z - c) is <= limit.
@@ -116,14 +130,7 @@ def active_set(kern: np.ndarray, metric: np.ndarray, d: int, count: int, diag_on
     """
     if diag_only:
         diag_distances(kern, d, count, z, dist)
-        na = 0
-        for k in range(count):
-            q = dist[k]
-            if q <= limit:
-                idx[na] = k
-                dist[na] = q
-                na += 1
-        return na
+        return within(count, limit, idx, dist)
     na = 0
     for k in range(count):
         q = full_distance(kern, metric, d, k, z, limit)
@@ -180,14 +187,7 @@ def relative_set(kern: np.ndarray, metric: np.ndarray, scal: np.ndarray, d: int,
         return 0, 0.0
     w_floor = cut * w_t
     limit = distance_limit(kind, w_floor) if w_floor > 0.0 else np.inf
-    na = 0
-    for k in range(count):
-        q = dist[k]
-        if q <= limit:
-            idx[na] = k
-            dist[na] = q
-            na += 1
-    return na, w_floor
+    return within(count, limit, idx, dist), w_floor
 
 
 @helper
