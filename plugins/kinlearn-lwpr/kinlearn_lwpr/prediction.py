@@ -76,60 +76,6 @@ def _support(kern: np.ndarray, metric: np.ndarray, scal: np.ndarray, count: np.n
     return n_act, cut
 
 
-@helper
-def _predict_pass(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.ndarray,
-                  scal: np.ndarray, count: np.ndarray, kind: int, diag_only: bool,
-                  centered: bool, d: int, z: np.ndarray, u: np.ndarray, with_conf: bool,
-                  limit: float, cut: float, relative: bool, wv: np.ndarray, idx: np.ndarray,
-                  dist: np.ndarray, cand: np.ndarray, n_cand: np.ndarray, cand_z: np.ndarray
-                  ) -> tuple[float, float, float, float, float]:
-    """Sums of one output's prediction over its trustworthy RFs activated above ``cut``
-    (``relative``: above ``cut`` times the largest trustworthy activation).
-
-    Returns (sum_w, sum_wy, sum_wyy, sum_conf, w_max); see :func:`predict`.
-    """
-    n = z.shape[0]
-    xmz = wv[WV_XMZ]
-    s = wv[WV_S]
-    tmp = wv[WV_TMP]
-    sum_w = 0.0
-    sum_wy = 0.0
-    sum_wyy = 0.0
-    sum_conf = 0.0
-    w_max = 0.0
-    n_act, cut = _support(kern, metric, scal, count, kind, diag_only, d, z, limit, cut, relative,
-                          idx, dist, cand, n_cand, cand_z)
-    for a in range(n_act):
-        k = idx[a]
-        w = activation(kind, dist[a])[0]
-        if w > w_max:
-            w_max = w
-        if w <= cut or scal[d, k, TRUST] == 0.0:
-            continue
-        for i in range(n):
-            xmz[i] = u[i] - rfvec[d, k, MEAN_X, i] if centered else u[i]
-        yk = scal[d, k, BETA0]
-        if with_conf:
-            n_use = projections_in_use(proj, scal, d, k, n)
-            project(proj, d, k, n_use, xmz, s, tmp, n)
-            ss = 0.0
-            for j in range(n_use):
-                yk += proj[d, k, j, BETA] * s[j]
-                ss += s[j] * s[j] / proj[d, k, j, SSS2]
-            jl = max(n_use - 1, 0)
-            sigma2 = (proj[d, k, jl, SUM_E_CV2] / (proj[d, k, jl, SUM_W] - scal[d, k, SSP])
-                      * (1.0 + w * ss))
-            sum_conf += w * sigma2
-            sum_wyy += w * yk * yk
-        else:
-            ensure_slope(proj, rfvec, scal, d, k, n)
-            for i in range(n):
-                yk += rfvec[d, k, SLOPE, i] * xmz[i]
-        sum_wy += w * yk
-        sum_w += w
-    return sum_w, sum_wy, sum_wyy, sum_conf, w_max
-
-
 @entry
 def predict(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.ndarray,
             scal: np.ndarray, count: np.ndarray, cfg: np.ndarray, z: np.ndarray,
@@ -137,10 +83,6 @@ def predict(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.nd
             idx: np.ndarray, dist: np.ndarray, cand: np.ndarray, n_cand: np.ndarray,
             cand_z: np.ndarray) -> None:
     """Prediction (and confidence bound) of every output at a normalized input.
-
-    An output none of whose trustworthy RFs is above the cutoff predicts 0 (confidence
-    bound inf); ``cutoff_mode: relative`` sets the cutoff relative to the query's largest
-    trustworthy activation.
 
     Args:
         kern: the storage.
@@ -162,16 +104,52 @@ def predict(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.nd
         n_cand: workspace arrays (see :func:`kinlearn_lwpr.kernel.query_set`).
         cand_z: workspace arrays (see :func:`kinlearn_lwpr.kernel.query_set`).
     """
+    n = z.shape[0]
     kind = int(cfg[C_KERNEL])
     diag_only = cfg[C_DIAG_ONLY] != 0.0
     centered = cfg[C_CENTERED] != 0.0
     relative = cfg[C_RELATIVE] != 0.0
     cut = cfg[C_CUTOFF]
     limit = cutoff_limit(cfg)
+    xmz = wv[WV_XMZ]
+    s = wv[WV_S]
+    tmp = wv[WV_TMP]
     for d in range(out.shape[0]):
-        sum_w, sum_wy, sum_wyy, sum_conf, w_max = _predict_pass(
-            kern, metric, proj, rfvec, scal, count, kind, diag_only, centered, d, z, u,
-            with_conf, limit, cut, relative, wv, idx, dist, cand, n_cand, cand_z)
+        sum_w = 0.0
+        sum_wy = 0.0
+        sum_wyy = 0.0
+        sum_conf = 0.0
+        w_max = 0.0
+        n_act, w_floor = _support(kern, metric, scal, count, kind, diag_only, d, z, limit, cut,
+                                  relative, idx, dist, cand, n_cand, cand_z)
+        for a in range(n_act):
+            k = idx[a]
+            w = activation(kind, dist[a])[0]
+            if w > w_max:
+                w_max = w
+            if w <= w_floor or scal[d, k, TRUST] == 0.0:
+                continue
+            for i in range(n):
+                xmz[i] = u[i] - rfvec[d, k, MEAN_X, i] if centered else u[i]
+            yk = scal[d, k, BETA0]
+            if with_conf:
+                n_use = projections_in_use(proj, scal, d, k, n)
+                project(proj, d, k, n_use, xmz, s, tmp, n)
+                ss = 0.0
+                for j in range(n_use):
+                    yk += proj[d, k, j, BETA] * s[j]
+                    ss += s[j] * s[j] / proj[d, k, j, SSS2]
+                jl = max(n_use - 1, 0)
+                sigma2 = (proj[d, k, jl, SUM_E_CV2] / (proj[d, k, jl, SUM_W] - scal[d, k, SSP])
+                          * (1.0 + w * ss))
+                sum_conf += w * sigma2
+                sum_wyy += w * yk * yk
+            else:
+                ensure_slope(proj, rfvec, scal, d, k, n)
+                for i in range(n):
+                    yk += rfvec[d, k, SLOPE, i] * xmz[i]
+            sum_wy += w * yk
+            sum_w += w
         if sum_w > 0.0:
             yp = sum_wy / sum_w
             out[d, 0] = yp
@@ -185,61 +163,6 @@ def predict(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.nd
         out[d, 2] = w_max
 
 
-@helper
-def _jacobian_pass(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.ndarray,
-                   scal: np.ndarray, count: np.ndarray, kind: int, diag_only: bool, d: int,
-                   z: np.ndarray, limit: float, cut: float, relative: bool, wv: np.ndarray,
-                   idx: np.ndarray, dist: np.ndarray, cand: np.ndarray, n_cand: np.ndarray,
-                   cand_z: np.ndarray) -> tuple[float, float]:
-    """One output's sums for :func:`jacobian` over its trustworthy RFs above ``cut``
-    (``relative``: see :func:`_predict_pass`).
-
-    Returns (sum_w, sum_wy); sum_k dw_k/dz and sum_k (yhat_k dw_k/dz + w_k b_k) are
-    left in ``wv[WV_SUM_DW]`` and ``wv[WV_ACC]``.
-    """
-    n = z.shape[0]
-    dx = wv[WV_DX]
-    ddx = wv[WV_DDX]
-    sum_dw = wv[WV_SUM_DW]
-    acc = wv[WV_ACC]
-    sum_w = 0.0
-    sum_wy = 0.0
-    for i in range(n):
-        sum_dw[i] = 0.0
-        acc[i] = 0.0
-    n_act, cut = _support(kern, metric, scal, count, kind, diag_only, d, z, limit, cut, relative,
-                          idx, dist, cand, n_cand, cand_z)
-    for c in range(n_act):
-        prefetch_query(rfvec, scal, d, idx[c])
-    for c in range(n_act):
-        k = idx[c]
-        w, dwdq, _ = activation(kind, dist[c])
-        if w <= cut or scal[d, k, TRUST] == 0.0:
-            continue
-        offset(kern, d, k, z, dx)
-        ensure_slope(proj, rfvec, scal, d, k, n)
-        yk = scal[d, k, BETA0]
-        for i in range(n):
-            yk += rfvec[d, k, SLOPE, i] * (z[i] - rfvec[d, k, MEAN_X, i])
-        if diag_only:
-            for i in range(n):
-                ddx[i] = kern[d, K_DDIAG, i, k] * dx[i]
-        else:
-            for i in range(n):
-                a = 0.0
-                for j in range(n):
-                    a += metric[d, k, D_METRIC, sym(n, i, j)] * dx[j]
-                ddx[i] = a
-        g = 2.0 * dwdq
-        for i in range(n):
-            dw = g * ddx[i]
-            sum_dw[i] += dw
-            acc[i] += yk * dw + w * rfvec[d, k, SLOPE, i]
-        sum_wy += w * yk
-        sum_w += w
-    return sum_w, sum_wy
-
-
 @entry
 def jacobian(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.ndarray,
              scal: np.ndarray, count: np.ndarray, cfg: np.ndarray, z: np.ndarray,
@@ -247,9 +170,6 @@ def jacobian(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.n
              dist: np.ndarray, cand: np.ndarray, n_cand: np.ndarray,
              cand_z: np.ndarray) -> None:
     """Zeroth order: prediction y(z) and its full derivative dy/dz, weights included.
-
-    The same set of RFs as :func:`predict` (``cutoff_mode``), so the Jacobian is the
-    derivative of the prediction wherever that set does not change.
 
     Args:
         kern: the storage.
@@ -275,12 +195,46 @@ def jacobian(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.n
     relative = cfg[C_RELATIVE] != 0.0
     cut = cfg[C_CUTOFF]
     limit = cutoff_limit(cfg)
+    dx = wv[WV_DX]
+    ddx = wv[WV_DDX]
     sum_dw = wv[WV_SUM_DW]
     acc = wv[WV_ACC]
     for d in range(y_out.shape[0]):
-        sum_w, sum_wy = _jacobian_pass(kern, metric, proj, rfvec, scal, count, kind, diag_only,
-                                       d, z, limit, cut, relative, wv, idx, dist, cand, n_cand,
-                                       cand_z)
+        sum_w = 0.0
+        sum_wy = 0.0
+        for i in range(n):
+            sum_dw[i] = 0.0
+            acc[i] = 0.0
+        n_act, w_floor = _support(kern, metric, scal, count, kind, diag_only, d, z, limit, cut,
+                                  relative, idx, dist, cand, n_cand, cand_z)
+        for c in range(n_act):
+            prefetch_query(rfvec, scal, d, idx[c])
+        for c in range(n_act):
+            k = idx[c]
+            w, dwdq, _ = activation(kind, dist[c])
+            if w <= w_floor or scal[d, k, TRUST] == 0.0:
+                continue
+            offset(kern, d, k, z, dx)
+            ensure_slope(proj, rfvec, scal, d, k, n)
+            yk = scal[d, k, BETA0]
+            for i in range(n):
+                yk += rfvec[d, k, SLOPE, i] * (z[i] - rfvec[d, k, MEAN_X, i])
+            if diag_only:
+                for i in range(n):
+                    ddx[i] = kern[d, K_DDIAG, i, k] * dx[i]
+            else:
+                for i in range(n):
+                    a = 0.0
+                    for j in range(n):
+                        a += metric[d, k, D_METRIC, sym(n, i, j)] * dx[j]
+                    ddx[i] = a
+            g = 2.0 * dwdq
+            for i in range(n):
+                dw = g * ddx[i]
+                sum_dw[i] += dw
+                acc[i] += yk * dw + w * rfvec[d, k, SLOPE, i]
+            sum_wy += w * yk
+            sum_w += w
         if sum_w > 0.0:
             yp = sum_wy / sum_w
             y_out[d] = yp
@@ -292,32 +246,6 @@ def jacobian(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.n
                 J_out[d, i] = 0.0
 
 
-@helper
-def _slopes_pass(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.ndarray,
-                 scal: np.ndarray, count: np.ndarray, kind: int, diag_only: bool, d: int,
-                 z: np.ndarray, limit: float, cut: float, relative: bool, J_out: np.ndarray,
-                 idx: np.ndarray, dist: np.ndarray, cand: np.ndarray, n_cand: np.ndarray,
-                 cand_z: np.ndarray) -> float:
-    """Row d of :func:`local_slopes`, unnormalized, over the trustworthy RFs above ``cut``;
-    returns the sum of their weights."""
-    n = z.shape[0]
-    sum_w = 0.0
-    for i in range(n):
-        J_out[d, i] = 0.0
-    n_act, cut = _support(kern, metric, scal, count, kind, diag_only, d, z, limit, cut, relative,
-                          idx, dist, cand, n_cand, cand_z)
-    for a in range(n_act):
-        k = idx[a]
-        w = activation(kind, dist[a])[0]
-        if w <= cut or scal[d, k, TRUST] == 0.0:
-            continue
-        ensure_slope(proj, rfvec, scal, d, k, n)
-        for i in range(n):
-            J_out[d, i] += w * rfvec[d, k, SLOPE, i]
-        sum_w += w
-    return sum_w
-
-
 @entry
 def local_slopes(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.ndarray,
                  scal: np.ndarray, count: np.ndarray, cfg: np.ndarray, z: np.ndarray,
@@ -327,8 +255,7 @@ def local_slopes(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: 
 
     The local models map the regression input u (joint velocity) to the output
     linearly and without intercept, so at a fixed context their slope is the
-    Jacobian; the weights depend on z only, not on u. The set of RFs is that of
-    :func:`predict` (``cutoff_mode``).
+    Jacobian; the weights depend on z only, not on u.
     """
     n = z.shape[0]
     kind = int(cfg[C_KERNEL])
@@ -337,8 +264,20 @@ def local_slopes(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: 
     cut = cfg[C_CUTOFF]
     limit = cutoff_limit(cfg)
     for d in range(J_out.shape[0]):
-        sum_w = _slopes_pass(kern, metric, proj, rfvec, scal, count, kind, diag_only, d, z,
-                             limit, cut, relative, J_out, idx, dist, cand, n_cand, cand_z)
+        sum_w = 0.0
+        for i in range(n):
+            J_out[d, i] = 0.0
+        n_act, w_floor = _support(kern, metric, scal, count, kind, diag_only, d, z, limit, cut,
+                                  relative, idx, dist, cand, n_cand, cand_z)
+        for a in range(n_act):
+            k = idx[a]
+            w = activation(kind, dist[a])[0]
+            if w <= w_floor or scal[d, k, TRUST] == 0.0:
+                continue
+            ensure_slope(proj, rfvec, scal, d, k, n)
+            for i in range(n):
+                J_out[d, i] += w * rfvec[d, k, SLOPE, i]
+            sum_w += w
         if sum_w > 0.0:
             for i in range(n):
                 J_out[d, i] /= sum_w
