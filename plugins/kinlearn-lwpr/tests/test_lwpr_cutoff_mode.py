@@ -34,10 +34,12 @@ def trained(planar2_samples):
 
 @pytest.mark.parametrize("mode", ["zeroth", "first"])
 def test_absolute_leaves_holes_that_relative_fills(trained, mode, planar2_samples):
-    robot, _ = trained
-    _, samples = planar2_samples
-    absolute = _learner(robot, mode=mode)
-    absolute.learn_many(samples)
+    robot, state = trained
+    if mode == "zeroth":
+        absolute = _learner(robot, state)
+    else:
+        absolute = _learner(robot, mode=mode)
+        absolute.learn_many(planar2_samples[1])
     relative = _learner(robot, absolute.get_state(), mode=mode, cutoff_mode="relative")
     kin = Kinematics(robot)
     errs = []
