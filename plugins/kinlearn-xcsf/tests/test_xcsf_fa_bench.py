@@ -110,3 +110,65 @@ def test_separate_runs_merge_into_one_figure(tmp_path):
     assert list(merged["variants"]) == ["guided_prob=0", "guided_prob=0.5"]
     assert (tmp_path / "m.png").stat().st_size > 1000
     assert "test_error" not in merged["variants"]["guided_prob=0"]["curves"]
+
+
+def _sine1d(**kw):
+    base = dict(learner="xcsf", function="sine", dims=1, iterations=400, eval_every=200,
+                test_points=20, set=["n_max=100"], quiet=True)
+    return _args(**{**base, **kw})
+
+
+def test_runs_of_one_variant_from_two_invocations_join_into_the_single_invocation(tmp_path):
+    both = fa.run(_sine1d(runs=2, seed=0))
+    paths = []
+    for seed in (1, 0):  # the order of the files does not matter
+        path = tmp_path / f"s{seed}.json"
+        path.write_text(json.dumps(fa.run(_sine1d(runs=1, seed=seed))))
+        paths.append(str(path))
+    joined = fa.run(_args(from_json=",".join(paths)))
+    assert list(joined["variants"]) == ["params"] and joined["seeds"] == [0, 1]
+    v, ref = joined["variants"]["params"], both["variants"]["params"]
+    assert v["seeds"] == [0, 1] and v["runs"] == 2
+    for key in ("reached_at", "reached", "final", "curves", "iterations"):
+        assert v[key] == ref[key], key
+    assert [r["curve"] for r in v["per_run"]] == [r["curve"] for r in ref["per_run"]]
+
+
+def test_joining_the_same_seed_twice_or_other_protocols_is_refused(tmp_path):
+    a, b, c = tmp_path / "a.json", tmp_path / "b.json", tmp_path / "c.json"
+    a.write_text(json.dumps(fa.run(_sine1d(runs=1, seed=3))))
+    b.write_text(json.dumps(fa.run(_sine1d(runs=1, seed=3))))
+    c.write_text(json.dumps(fa.run(_sine1d(runs=1, seed=4, iterations=200))))
+    with pytest.raises(ConfigError, match="seed 3") as err:
+        fa.run(_args(from_json=f"{a},{b}"))
+    assert err.value.field == "seeds"
+    with pytest.raises(ConfigError, match="iterations = 200") as err:
+        fa.run(_args(from_json=f"{a},{c}"))
+    assert err.value.field == "iterations" and err.value.source == str(c)
+
+
+def test_a_stopped_invocation_keeps_its_finished_runs(tmp_path, monkeypatch):
+    path = tmp_path / "partial.json"
+    real, calls = fa.run_curve, []
+
+    def stop_at_third_run(*a, **kw):
+        calls.append(kw["seed"])
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return real(*a, **kw)
+
+    monkeypatch.setattr(fa, "run_curve", stop_at_third_run)
+    args = _sine1d(runs=3, seed=5)
+    args.json = str(path)  # the option `kinlearn bench` adds to every benchmark
+    with pytest.raises(KeyboardInterrupt):
+        fa.run(args)
+    kept = json.loads(path.read_text())
+    assert kept["complete"] is False
+    v = kept["variants"]["params"]
+    assert [r["seed"] for r in v["per_run"]] == [5, 6] and v["runs"] == 2
+    # the kept runs join with the missing seed run later
+    rest = tmp_path / "rest.json"
+    monkeypatch.setattr(fa, "run_curve", real)
+    rest.write_text(json.dumps(fa.run(_sine1d(runs=1, seed=7))))
+    joined = fa.run(_args(from_json=f"{path},{rest}"))
+    assert joined["variants"]["params"]["seeds"] == [5, 6, 7] and joined["complete"] is False

@@ -9,7 +9,10 @@ Two protocols:
   error on a fixed noise-free test set, and the number of RFs. It reports the
   iteration at which the target error is first reached and, per variant, the median,
   minimum and maximum curves; ``--compare key=v1,v2`` runs one variant per value
-  (e.g. baseline against guided mutation).
+  (e.g. baseline against guided mutation). With ``--json`` every finished run is
+  written at once (``"complete": false`` until the last), so a stopped invocation keeps
+  its runs; ``--from-json a.json,b.json`` joins the runs of one variant made by several
+  invocations (other seeds, e.g. one per core) and re-plots.
 - ``cross2d`` (the LWPR library's cross test): 20,000 samples of the 2-D cross with
   uniform noise of +-0.05, then the normalized mean squared error on a noise-free
   41 x 41 grid, the number of RFs and the training throughput.
@@ -77,7 +80,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--figure", default=None, help="write a PNG figure to this path")
     parser.add_argument("--from-json", default=None, metavar="A.json,B.json",
                         help="run nothing: merge the variants of earlier curves results "
-                             "(e.g. a baseline and a variant run separately), re-plot")
+                             "(e.g. a baseline and a variant run separately; runs of one "
+                             "variant with other seeds are joined), re-plot")
     parser.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
 
 
@@ -248,21 +252,67 @@ def figure_curves(path: str, fn_label: str, result: dict[str, Any], target: floa
     plt.close(fig)
 
 
+_JOIN_KEYS = ("learner", "function", "dims", "iterations", "eval_every", "test_points",
+              "target", "measure", "noise")
+
+
 def merge_results(results: Sequence[dict[str, Any]], names: Sequence[str]) -> dict[str, Any]:
-    """One curves result holding the variants of several; labels name what differs."""
+    """One curves result holding the variants of several; labels name what differs.
+
+    Variants with the same learner parameters are one variant: their runs (other seeds,
+    e.g. run by two invocations side by side, or the finished runs of an interrupted one)
+    are joined and summarized again. The files must share the protocol (function,
+    dimension, iterations, evaluation interval, test set, target, noise); a seed that
+    occurs twice in one variant is an error, since the joined runs must be independent.
+    """
     if not results or any(r.get("protocol") != "curves" for r in results):
         raise ConfigError("--from-json merges results of the curves protocol only",
                           field="from_json", expected="JSON written by the curves protocol")
-    items = [(name, label, v) for name, r in zip(names, results)
-             for label, v in r["variants"].items()]
-    keys = sorted({k for _, _, v in items for k in v["params"]})
-    differing = [k for k in keys if len({repr(v["params"].get(k)) for _, _, v in items}) > 1]
-    merged = {k: v for k, v in results[0].items() if k != "variants"}
+    first = results[0]
+    for name, r in zip(names, results):
+        for key in _JOIN_KEYS:
+            if r.get(key) != first.get(key):
+                raise ConfigError(f"--from-json: {name} has {key} = {r.get(key)!r}, but "
+                                  f"{names[0]} has {first.get(key)!r}; only runs of one "
+                                  "protocol can be merged", source=name, field=key,
+                                  value=r.get(key), expected=repr(first.get(key)))
+    groups: dict[str, dict[str, Any]] = {}
+    for name, r in zip(names, results):
+        for label, v in r["variants"].items():
+            g = groups.setdefault(repr(sorted(v["params"].items())),
+                                  {"params": v["params"], "rows": [], "sources": [],
+                                   "label": label})
+            seen = {row["seed"] for row in g["rows"]}
+            for row in v["per_run"]:
+                if row["seed"] in seen:
+                    raise ConfigError(f"--from-json: seed {row['seed']} of variant {label!r} "
+                                      f"is in {name} and in {', '.join(g['sources'])}; "
+                                      "joined runs must have distinct seeds", source=name,
+                                      field="seeds", value=row["seed"],
+                                      expected="each seed once per variant")
+                seen.add(row["seed"])
+            g["rows"].extend(v["per_run"])
+            g["sources"].append(name)
+    keys = sorted({k for g in groups.values() for k in g["params"]})
+    differing = [k for k in keys
+                 if len({repr(g["params"].get(k)) for g in groups.values()}) > 1]
+    merged = {k: v for k, v in first.items() if k not in ("variants", "complete")}
+    checkpoints = sorted({int(c) for r in results for c in r["reach_checkpoints"]})
+    merged["reach_checkpoints"] = checkpoints
     merged["variants"] = {}
-    for name, label, v in items:
-        new = ",".join(f"{k}={v['params'][k]}" for k in differing if k in v["params"])
-        new = new or f"{name}:{label}"
-        merged["variants"][new] = v
+    for g in groups.values():
+        rows = sorted(g["rows"], key=lambda row: row["seed"])
+        label = ",".join(f"{k}={g['params'][k]}" for k in differing if k in g["params"])
+        if not label:
+            label = g["label"] if len(groups) == 1 else f"{g['sources'][0]}:{g['label']}"
+        merged["variants"][label] = {
+            "params": g["params"], "seeds": [row["seed"] for row in rows],
+            "joined_from": g["sources"],
+            **summarize_variant(rows, first["target"], first["measure"], checkpoints),
+            "per_run": rows}
+    merged["runs"] = max(v["runs"] for v in merged["variants"].values())
+    merged["seeds"] = sorted({s for v in merged["variants"].values() for s in v["seeds"]})
+    merged["complete"] = all(r.get("complete", True) for r in results)
     merged["merged_from"] = list(names)
     return merged
 
@@ -391,6 +441,10 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         y_test = fn(X_test)
         checkpoints = ([int(c) for c in args.reach_by.split(",") if c.strip()]
                        if args.reach_by else [iterations])
+        header = {"target": args.target, "measure": args.measure,
+                  "eval_every": args.eval_every, "test_points": args.test_points,
+                  "reach_checkpoints": checkpoints}
+        partial_path = getattr(args, "json", None)
         out = {}
         for label, params in variants(base, args.compare):
             rows = []
@@ -407,12 +461,13 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                                                      if "test_error" in last else "")
                     + f", {last['n_rfs']} RFs, {row['samples_per_s']:.0f} samples/s")
                 rows.append(row)
-            out[label] = {"params": params,
-                          **summarize_variant(rows, args.target, args.measure, checkpoints),
-                          "per_run": rows}
-        result.update({"target": args.target, "measure": args.measure,
-                       "eval_every": args.eval_every, "test_points": args.test_points,
-                       "reach_checkpoints": checkpoints, "variants": out})
+                out[label] = {"params": params,
+                              **summarize_variant(rows, args.target, args.measure, checkpoints),
+                              "per_run": rows}
+                if partial_path:  # every finished run is kept if the invocation stops
+                    write_partial({**result, **header, "variants": out, "complete": False},
+                                  partial_path)
+        result.update({**header, "variants": out})
         first = next(iter(out.values()))
         result["samples_per_s"] = first["samples_per_s"]["median"]
         result["n_rfs"] = first["final"]["n_rfs"]["median"]
@@ -420,5 +475,15 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
             figure_curves(args.figure, f"{fn.name} {dims}-D", result, args.target, args.measure)
     if args.figure:
         result["figure"] = args.figure
+    result["complete"] = True
     result.update(machine_info([info.distribution]))
     return result
+
+
+def write_partial(result: dict[str, Any], path: str) -> None:
+    """Write the finished runs so far to ``path`` atomically ("complete": false)."""
+    import json
+
+    from kinlearn.learning.persistence import atomic_write_bytes
+
+    atomic_write_bytes(path, (json.dumps(result, indent=2, default=float) + "\n").encode())
