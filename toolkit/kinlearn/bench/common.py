@@ -14,6 +14,9 @@ from typing import Any
 from kinlearn.learning.persistence import atomic_write_bytes
 
 
+_PINNED: int | None = None  # the core pin_one_core chose in this process
+
+
 def cpu_model() -> str:
     """The CPU model name from /proc/cpuinfo (or platform.processor())."""
     try:
@@ -36,6 +39,7 @@ def machine_info(plugins: Sequence[str] = ()) -> dict[str, Any]:
     return {
         "cpu_model": cpu_model(),
         "cpu_count": os.cpu_count(),
+        "cpu_pinned": _PINNED,
         "python": platform.python_version(),
         "versions": versions,
     }
@@ -55,9 +59,68 @@ def write_json(result: dict[str, Any], path: str | None) -> None:
         atomic_write_bytes(path, (text + "\n").encode())
 
 
-def pin_one_core() -> None:
-    """Restrict this process (and BLAS threads) to one core, as the targets are per core."""
+def _cpu_busy_times(text: str) -> dict[int, tuple[int, int]]:
+    """Per-CPU (busy, total) jiffies from the text of /proc/stat."""
+    out = {}
+    for line in text.splitlines():
+        head, _, rest = line.partition(" ")
+        if head.startswith("cpu") and head[3:].isdigit():
+            vals = [int(v) for v in rest.split()]
+            idle = vals[3] + (vals[4] if len(vals) > 4 else 0)  # idle + iowait
+            out[int(head[3:])] = (sum(vals) - idle, sum(vals))
+    return out
+
+
+def pick_core(allowed: Sequence[int], before: dict[int, tuple[int, int]],
+              after: dict[int, tuple[int, int]]) -> int:
+    """The allowed CPU that was least busy between two /proc/stat samples (ties: lowest)."""
+    def busy(c: int) -> float:
+        if c not in before or c not in after:
+            return 1.0
+        db = after[c][0] - before[c][0]
+        dt = after[c][1] - before[c][1]
+        return db / dt if dt > 0 else 0.0
+
+    return min(sorted(allowed), key=busy)
+
+
+def pin_one_core(sample_s: float = 0.25) -> int | None:
+    """Restrict this process (and BLAS threads) to one core, as the targets are per core.
+
+    The core is the allowed one that was least busy over ``sample_s`` seconds, so that
+    benchmarks started side by side (e.g. one per variant) land on different cores;
+    ``KINLEARN_BENCH_CPU`` names one explicitly. Returns the core, or None where the
+    platform cannot pin.
+    """
+    import time
+
     try:
-        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
+        allowed = sorted(os.sched_getaffinity(0))
     except (AttributeError, OSError):
-        pass
+        return None
+    forced = os.environ.get("KINLEARN_BENCH_CPU", "").strip()
+    if forced:
+        if not forced.isdigit() or int(forced) not in allowed:
+            from kinlearn.errors import ConfigError
+
+            raise ConfigError(f"KINLEARN_BENCH_CPU = {forced!r}: expected one of the CPUs "
+                              f"this process may use, {allowed}", source="environment",
+                              field="KINLEARN_BENCH_CPU", value=forced,
+                              expected=f"one of {allowed}")
+        core = int(forced)
+    else:
+        core = allowed[0]
+        try:
+            stat = Path("/proc/stat")
+            before = _cpu_busy_times(stat.read_text())
+            time.sleep(sample_s)
+            core = pick_core(allowed, before, _cpu_busy_times(stat.read_text()))
+        except (OSError, ValueError, IndexError):
+            pass
+    try:
+        os.sched_setaffinity(0, {core})
+    except OSError:
+        return None
+    global _PINNED
+    _PINNED = core
+    return core
