@@ -172,3 +172,21 @@ def test_a_stopped_invocation_keeps_its_finished_runs(tmp_path, monkeypatch):
     rest.write_text(json.dumps(fa.run(_sine1d(runs=1, seed=7))))
     joined = fa.run(_args(from_json=f"{path},{rest}"))
     assert joined["variants"]["params"]["seeds"] == [5, 6, 7] and joined["complete"] is False
+
+
+def test_runs_in_worker_processes_are_the_runs_of_one_process(tmp_path):
+    kw = dict(runs=2, seed=0, compare="guided_prob=0,0.5")
+    one = fa.run(_sine1d(**kw))
+    args = _sine1d(**kw, workers=2)
+    args.json = str(tmp_path / "w.json")
+    two = fa.run(args)
+    assert list(two["variants"]) == list(one["variants"]) and two["workers"] == 2
+    for label, v in one["variants"].items():
+        w = two["variants"][label]
+        assert [r["seed"] for r in w["per_run"]] == [0, 1]
+        assert [r["curve"] for r in w["per_run"]] == [r["curve"] for r in v["per_run"]]
+        assert w["reached_at"] == v["reached_at"] and w["curves"] == v["curves"]
+    # the last partial write holds every run, still marked incomplete until the CLI writes
+    kept = json.loads((tmp_path / "w.json").read_text())
+    assert kept["complete"] is False
+    assert all(len(v["per_run"]) == 2 for v in kept["variants"].values())

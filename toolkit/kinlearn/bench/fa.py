@@ -25,6 +25,8 @@ The benchmark is generic: it builds ``kinlearn.learning.create_regressor(learner
 from __future__ import annotations
 
 import argparse
+import os
+import queue
 import statistics
 import sys
 import time
@@ -82,6 +84,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="run nothing: merge the variants of earlier curves results "
                              "(e.g. a baseline and a variant run separately; runs of one "
                              "variant with other seeds are joined), re-plot")
+    parser.add_argument("--workers", type=int, default=1,
+                        help="curves: run the runs in this many processes, one core each "
+                             "(default 1: this process, pinned to the least busy core)")
     parser.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
 
 
@@ -378,7 +383,9 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                           merged["target"], merged["measure"])
             merged["figure"] = args.figure
         return merged
-    pin_one_core()
+    workers = max(1, int(getattr(args, "workers", 1) or 1))
+    if workers == 1:
+        pin_one_core()  # (with workers, each worker pins itself to a core of its own)
     protocol = args.protocol
     if protocol == "auto":
         protocol = "cross2d" if args.function == "cross2d" else "curves"
@@ -407,6 +414,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         "runs": runs,
         "seed": args.seed,
         "seeds": [args.seed + r for r in range(runs)],
+        "workers": workers,
         "noise": {"kind": noise_kind, "level": noise},
         "params": base,
         "plugin_distribution": info.distribution,
@@ -445,28 +453,30 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                   "eval_every": args.eval_every, "test_points": args.test_points,
                   "reach_checkpoints": checkpoints}
         partial_path = getattr(args, "json", None)
+        labelled = variants(base, args.compare)
+        jobs = [(label, params, args.seed + r) for label, params in labelled for r in range(runs)]
+        kw = dict(iterations=iterations, eval_every=args.eval_every, X_test=X_test,
+                  y_test=y_test, noise=noise, noise_kind=noise_kind)
+        done: dict[str, list[dict[str, Any]]] = {label: [] for label, _ in labelled}
         out = {}
-        for label, params in variants(base, args.compare):
-            rows = []
-            for r in range(runs):
-                row = run_curve(args.learner, params, fn, seed=args.seed + r,
-                                iterations=iterations, eval_every=args.eval_every,
-                                X_test=X_test, y_test=y_test, noise=noise,
-                                noise_kind=noise_kind)
-                hit = reached_at(row["curve"], f"{args.measure}_error", args.target)
-                last = row["curve"][-1]
-                log(f"[fa {fn.name}-{dims}d] {label} run {r + 1}/{runs} (seed {row['seed']}): "
-                    f"target {'at ' + str(hit) if hit else 'not reached'}, final train "
-                    f"{last['train_error']:.4f}" + (f", test {last['test_error']:.4f}"
-                                                     if "test_error" in last else "")
-                    + f", {last['n_rfs']} RFs, {row['samples_per_s']:.0f} samples/s")
-                rows.append(row)
-                out[label] = {"params": params,
-                              **summarize_variant(rows, args.target, args.measure, checkpoints),
-                              "per_run": rows}
-                if partial_path:  # every finished run is kept if the invocation stops
-                    write_partial({**result, **header, "variants": out, "complete": False},
-                                  partial_path)
+        for label, row in _execute_curves(args.learner, fn, jobs, kw, workers):
+            hit = reached_at(row["curve"], f"{args.measure}_error", args.target)
+            last = row["curve"][-1]
+            rows = done[label]
+            rows.append(row)
+            rows.sort(key=lambda r: r["seed"])
+            log(f"[fa {fn.name}-{dims}d] {label} run {len(rows)}/{runs} (seed {row['seed']}): "
+                f"target {'at ' + str(hit) if hit else 'not reached'}, final train "
+                f"{last['train_error']:.4f}" + (f", test {last['test_error']:.4f}"
+                                                 if "test_error" in last else "")
+                + f", {last['n_rfs']} RFs, {row['samples_per_s']:.0f} samples/s")
+            out = {lab: {"params": prm,
+                         **summarize_variant(done[lab], args.target, args.measure, checkpoints),
+                         "per_run": done[lab]}
+                   for lab, prm in labelled if done[lab]}
+            if partial_path:  # every finished run is kept if the invocation stops
+                write_partial({**result, **header, "variants": out, "complete": False},
+                              partial_path)
         result.update({**header, "variants": out})
         first = next(iter(out.values()))
         result["samples_per_s"] = first["samples_per_s"]["median"]
@@ -478,6 +488,60 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     result["complete"] = True
     result.update(machine_info([info.distribution]))
     return result
+
+
+def _curve_job(learner: str, fn: TestFunction, label: str, params: dict[str, Any], seed: int,
+               kw: dict[str, Any]) -> tuple[str, dict[str, Any]]:
+    return label, run_curve(learner, params, fn, seed=seed, **kw)
+
+
+def _pin_worker(cores: Any) -> None:
+    """Pool initializer: take the next core of the queue and pin this worker to it."""
+    try:
+        os.sched_setaffinity(0, {cores.get_nowait()})
+    except (AttributeError, OSError, queue.Empty):
+        pass
+
+
+def _execute_curves(learner: str, fn: TestFunction, jobs: list[tuple[str, dict[str, Any], int]],
+                    kw: dict[str, Any], workers: int):
+    """Yield (label, run) for every job: in order with one worker, else as runs finish.
+
+    With ``workers`` > 1 each run is a job of a pool of spawned processes, each pinned to a
+    core of its own (cycling through the allowed ones). The runs do not depend on each
+    other, so they are the same as in one process; only their timings differ.
+    """
+    if workers == 1 or len(jobs) <= 1:
+        for label, params, seed in jobs:
+            yield label, run_curve(learner, params, fn, seed=seed, **kw)
+        return
+    import multiprocessing as mp
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+
+    ctx = mp.get_context("spawn")
+    try:
+        allowed = sorted(os.sched_getaffinity(0))
+    except AttributeError:
+        allowed = []
+    cores = ctx.Queue()
+    for i in range(workers):
+        if allowed:
+            cores.put(allowed[i % len(allowed)])
+    pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx,
+                               initializer=_pin_worker, initargs=(cores,))
+    try:
+        pending = {pool.submit(_curve_job, learner, fn, label, params, seed, kw)
+                   for label, params, seed in jobs}
+        while pending:
+            finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for f in finished:
+                yield f.result()
+    except BaseException:
+        for p in list(getattr(pool, "_processes", {}).values()):
+            p.terminate()
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
 
 
 def write_partial(result: dict[str, Any], path: str) -> None:
