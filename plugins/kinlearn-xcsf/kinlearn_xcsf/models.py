@@ -84,6 +84,14 @@ def rls_step(P: np.ndarray, B: np.ndarray, u: np.ndarray, y: np.ndarray, lam: fl
         for i in range(d):
             B[i, o] += pu[i] * r
     # P is symmetric, so u^T P = (P u)^T: P -= pu pu^T / denom, kept exactly symmetric.
+    if lam == 1.0:  # the usual case: v / 1 is v, so skipping the division changes no bit
+        for a in range(d):
+            ga = pu[a] * inv
+            for b in range(a, d):
+                v = P[a, b] - ga * pu[b]
+                P[a, b] = v
+                P[b, a] = v
+        return
     for a in range(d):
         ga = pu[a] * inv
         for b in range(a, d):
