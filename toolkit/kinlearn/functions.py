@@ -5,9 +5,13 @@ Every function is vectorized: ``f(X)`` takes inputs of shape (N, n) and returns 
 - ``sine``: f1(x) = sin(4 pi sum_i x_i / n) on [-1, 1]^n, four periods along the
   diagonal (thesis eq. 6.11, Fig. 6.9 left).
 - ``crossed-ridge``: f2(a, b) = max{exp(-10 a^2), exp(-50 b^2), 1.25 exp(-5 (a^2 + b^2))}
-  on [-1, 1]^n (thesis eq. 6.12) with **choice**: a and b are the means of the first
-  and the second half of the inputs (the first floor(n/2) and the rest), so that
-  a, b lie in [-1, 1] as in the two-dimensional original and every input matters.
+  on [-1, 1]^n (thesis eq. 6.12) with a and b the *sums* of the first and the second half
+  of the inputs (the first floor(n/2) and the rest): the spec's choice (ALGORITHMS.md 4;
+  the thesis' n-dimensional form is lost from the text). In 10-D, a and b spread over
+  [-5, 5], so the ridges are thin oblique slabs in a function that is about 0 elsewhere.
+- ``crossed-ridge-mean``: the same with a and b the *means* of the halves (a, b in
+  [-1, 1] as in the two-dimensional original; kinlearn's choice until session 9): a far
+  smoother function in 10-D, since a mean of five uniform inputs stays near 0.
 - ``cross2d``: the same surface in two dimensions, z = max{exp(-10 x^2), exp(-50 y^2),
   1.25 exp(-5 (x^2 + y^2))} on [-1, 1]^2 (the LWPR library's cross example).
 - ``linear``: f(x) = gamma * sum_i x_i on [0, 1]^n (thesis eq. 6.1, scalability).
@@ -75,6 +79,12 @@ def _ridge(a: FloatArray, b: FloatArray) -> FloatArray:
 
 
 def crossed_ridge(X: FloatArray) -> FloatArray:
+    """f2(a, b) with a, b the sums of the two halves of the inputs (the spec's choice)."""
+    h = X.shape[1] // 2
+    return _ridge(X[:, :h].sum(axis=1), X[:, h:].sum(axis=1))
+
+
+def crossed_ridge_mean(X: FloatArray) -> FloatArray:
     """f2(a, b) with a, b the means of the two halves of the inputs."""
     h = X.shape[1] // 2
     return _ridge(X[:, :h].mean(axis=1), X[:, h:].mean(axis=1))
@@ -90,7 +100,7 @@ def linear(X: FloatArray, gamma: float = 1.0) -> FloatArray:
     return gamma * X.sum(axis=1)
 
 
-NAMES = ("sine", "crossed-ridge", "cross2d", "linear")
+NAMES = ("sine", "crossed-ridge", "crossed-ridge-mean", "cross2d", "linear")
 
 
 def get_function(name: str, dims: int, *, gamma: float = 1.0) -> TestFunction:
@@ -98,7 +108,7 @@ def get_function(name: str, dims: int, *, gamma: float = 1.0) -> TestFunction:
 
     Args:
         name: one of :data:`NAMES`.
-        dims: input dimension (cross2d: must be 2; crossed-ridge: at least 2).
+        dims: input dimension (cross2d: must be 2; the crossed ridges: at least 2).
         gamma: gradient of ``linear``.
 
     Raises:
@@ -111,11 +121,12 @@ def get_function(name: str, dims: int, *, gamma: float = 1.0) -> TestFunction:
     sym = ((-1.0,) * dims, (1.0,) * dims)
     if name == "sine":
         return TestFunction("sine", dims, *sym, sine)
-    if name == "crossed-ridge":
+    if name in ("crossed-ridge", "crossed-ridge-mean"):
         if dims < 2:
-            raise ConfigError("crossed-ridge needs dims >= 2", field="dims", value=dims,
+            raise ConfigError(f"{name} needs dims >= 2", field="dims", value=dims,
                               expected=">= 2")
-        return TestFunction("crossed-ridge", dims, *sym, crossed_ridge)
+        f = crossed_ridge if name == "crossed-ridge" else crossed_ridge_mean
+        return TestFunction(name, dims, *sym, f)
     if name == "cross2d":
         if dims != 2:
             raise ConfigError(f"cross2d is two-dimensional, got dims = {dims}", field="dims",

@@ -33,9 +33,16 @@ def test_functions_match_their_definitions():
     cross = get_function("cross2d", 2)
     assert cross(np.zeros(2))[0] == pytest.approx(1.25)
     assert cross(np.array([0.0, 1.0]))[0] == pytest.approx(1.0)
-    ridge = get_function("crossed-ridge", 10)
+    ridge = get_function("crossed-ridge", 10)  # a, b: sums of the halves (the spec)
+    x = np.r_[np.full(5, 0.02), np.full(5, 0.08)]  # a = 0.1, b = 0.4
+    f2 = max(np.exp(-0.1), np.exp(-8.0), 1.25 * np.exp(-5 * 0.17))
+    assert ridge(x)[0] == pytest.approx(f2)
+    assert ridge(np.r_[np.full(5, 0.5), np.full(5, -0.5)])[0] < 1e-10  # a = 2.5, b = -2.5
+    mean = get_function("crossed-ridge-mean", 10)  # a, b: their means
     x = np.r_[np.zeros(5), np.full(5, 0.4)]  # a = 0, b = 0.4
-    assert ridge(x)[0] == pytest.approx(max(1.0, np.exp(-8.0), 1.25 * np.exp(-0.8)))
+    assert mean(x)[0] == pytest.approx(max(1.0, np.exp(-8.0), 1.25 * np.exp(-0.8)))
+    assert get_function("crossed-ridge", 2)(np.array([[0.3, -0.2]]))[0] == pytest.approx(
+        cross(np.array([0.3, -0.2]))[0])  # in 2-D all three are the LWPR cross
     lin = get_function("linear", 3, gamma=2.0)
     assert lin(np.ones(3))[0] == pytest.approx(6.0)
     assert lin.lower == (0.0,) * 3
