@@ -454,7 +454,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                   "reach_checkpoints": checkpoints}
         partial_path = getattr(args, "json", None)
         labelled = variants(base, args.compare)
-        jobs = [(label, params, args.seed + r) for label, params in labelled for r in range(runs)]
+        # seed by seed, every variant in turn: a stopped invocation leaves comparable sets
+        jobs = [(label, params, args.seed + r) for r in range(runs) for label, params in labelled]
         kw = dict(iterations=iterations, eval_every=args.eval_every, X_test=X_test,
                   y_test=y_test, noise=noise, noise_kind=noise_kind)
         done: dict[str, list[dict[str, Any]]] = {label: [] for label, _ in labelled}
