@@ -530,6 +530,7 @@ def _execute_curves(learner: str, fn: TestFunction, jobs: list[tuple[str, dict[s
             cores.put(allowed[i % len(allowed)])
     pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx,
                                initializer=_pin_worker, initargs=(cores,))
+    restore = _sigterm_interrupts()
     try:
         pending = {pool.submit(_curve_job, learner, fn, label, params, seed, kw)
                    for label, params, seed in jobs}
@@ -542,7 +543,27 @@ def _execute_curves(learner: str, fn: TestFunction, jobs: list[tuple[str, dict[s
             p.terminate()
         pool.shutdown(wait=False, cancel_futures=True)
         raise
+    finally:
+        restore()
     pool.shutdown(wait=True)
+
+
+def _sigterm_interrupts():
+    """Make SIGTERM raise KeyboardInterrupt here, so that the workers are stopped too.
+
+    Returns the function that restores the previous handler (a no-op off the main thread).
+    """
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return lambda: None
+
+    def interrupt(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt(f"signal {signum}")
+
+    previous = signal.signal(signal.SIGTERM, interrupt)
+    return lambda: signal.signal(signal.SIGTERM, previous)
 
 
 def write_partial(result: dict[str, Any], path: str) -> None:
