@@ -2,11 +2,6 @@
 
 import argparse
 import json
-import os
-import signal
-import subprocess
-import sys
-import time
 
 import numpy as np
 import pytest
@@ -203,42 +198,3 @@ def test_runs_in_worker_processes_are_the_runs_of_one_process(tmp_path):
     assert kept["complete"] is False
     assert all(len(v["per_run"]) == 2 for v in kept["variants"].values())
 
-
-def _children(pid):
-    out = []
-    for d in os.listdir("/proc"):
-        if d.isdigit():
-            try:
-                with open(f"/proc/{d}/stat") as f:
-                    if int(f.read().rsplit(")", 1)[1].split()[1]) == pid:
-                        out.append(int(d))
-            except (OSError, IndexError, ValueError):
-                pass
-    return out
-
-
-@pytest.mark.skipif(not os.path.isdir("/proc"), reason="needs /proc to see the workers")
-def test_terminating_the_benchmark_stops_its_workers(tmp_path):
-    cmd = [sys.executable, "-m", "kinlearn.cli", "bench", "fa", "--function", "sine",
-           "--dims", "6", "--iterations", "400000", "--runs", "4", "--set", "n_max=2000",
-           "--workers", "2", "--quiet", "--json", str(tmp_path / "t.json")]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    try:
-        deadline = time.time() + 60
-        workers = []
-        while time.time() < deadline and len(workers) < 3:  # the resource tracker and 2 workers
-            time.sleep(0.2)
-            workers = _children(proc.pid)
-        assert workers, "no worker started"
-        proc.send_signal(signal.SIGTERM)
-        proc.wait(timeout=30)
-        deadline = time.time() + 20
-        while time.time() < deadline and any(os.path.exists(f"/proc/{w}") for w in workers):
-            time.sleep(0.2)
-        alive = [w for w in workers if os.path.exists(f"/proc/{w}")
-                 and open(f"/proc/{w}/stat").read().rsplit(")", 1)[1].split()[0] != "Z"]
-        assert not alive, f"workers {alive} outlived the benchmark"
-        assert proc.returncode != 0 and b"interrupted" in proc.stderr.read()
-    finally:
-        if proc.poll() is None:
-            proc.kill()

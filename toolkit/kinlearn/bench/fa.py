@@ -39,6 +39,7 @@ from kinlearn.bench.common import machine_info, pin_one_core
 from kinlearn.cli_util import parse_overrides, parse_value
 from kinlearn.errors import ConfigError
 from kinlearn.functions import NAMES, TestFunction, get_function
+from kinlearn.interrupt import sigterm_as_interrupt
 from kinlearn.learning import RegressionSpec, create_regressor, discover
 
 CROSS2D = {"iterations": 20000, "noise": 0.05, "noise_kind": "uniform", "grid": 41}
@@ -530,40 +531,20 @@ def _execute_curves(learner: str, fn: TestFunction, jobs: list[tuple[str, dict[s
             cores.put(allowed[i % len(allowed)])
     pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx,
                                initializer=_pin_worker, initargs=(cores,))
-    restore = _sigterm_interrupts()
-    try:
-        pending = {pool.submit(_curve_job, learner, fn, label, params, seed, kw)
-                   for label, params, seed in jobs}
-        while pending:
-            finished, pending = wait(pending, return_when=FIRST_COMPLETED)
-            for f in finished:
-                yield f.result()
-    except BaseException:
-        for p in list(getattr(pool, "_processes", {}).values()):
-            p.terminate()
-        pool.shutdown(wait=False, cancel_futures=True)
-        raise
-    finally:
-        restore()
+    with sigterm_as_interrupt():
+        try:
+            pending = {pool.submit(_curve_job, learner, fn, label, params, seed, kw)
+                       for label, params, seed in jobs}
+            while pending:
+                finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for f in finished:
+                    yield f.result()
+        except BaseException:
+            for p in list(getattr(pool, "_processes", {}).values()):
+                p.terminate()
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
     pool.shutdown(wait=True)
-
-
-def _sigterm_interrupts():
-    """Make SIGTERM raise KeyboardInterrupt here, so that the workers are stopped too.
-
-    Returns the function that restores the previous handler (a no-op off the main thread).
-    """
-    import signal
-    import threading
-
-    if threading.current_thread() is not threading.main_thread():
-        return lambda: None
-
-    def interrupt(signum: int, frame: Any) -> None:
-        raise KeyboardInterrupt(f"signal {signum}")
-
-    previous = signal.signal(signal.SIGTERM, interrupt)
-    return lambda: signal.signal(signal.SIGTERM, previous)
 
 
 def write_partial(result: dict[str, Any], path: str) -> None:

@@ -14,6 +14,7 @@ from typing import Any
 
 from kinlearn.cli_util import parse_overrides
 from kinlearn.errors import ConfigError, KinlearnError
+from kinlearn.interrupt import sigterm_as_interrupt
 from kinlearn.experiment.results import (
     completed_runs,
     run_dir,
@@ -223,12 +224,13 @@ def _parallel(sc_dict: dict[str, Any], todo: list[int], out: Path, workers: int,
     results: dict[int, dict[str, Any]] = {}
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
     try:
-        futures = {pool.submit(execute_run, sc_dict, i, str(out), queue): i for i in todo}
-        pending = set(futures)
-        while pending:
-            finished, pending = wait(pending, return_when=FIRST_COMPLETED)
-            for f in finished:
-                results[futures[f]] = f.result()
+        with sigterm_as_interrupt():  # a terminated run stops its workers, as Ctrl-C does
+            futures = {pool.submit(execute_run, sc_dict, i, str(out), queue): i for i in todo}
+            pending = set(futures)
+            while pending:
+                finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for f in finished:
+                    results[futures[f]] = f.result()
     except KeyboardInterrupt:
         for p in list(getattr(pool, "_processes", {}).values()):
             p.terminate()
