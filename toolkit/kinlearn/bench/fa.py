@@ -25,21 +25,24 @@ The benchmark is generic: it builds ``kinlearn.learning.create_regressor(learner
 from __future__ import annotations
 
 import argparse
-import os
-import queue
-import statistics
 import sys
 import time
-from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
 from kinlearn.bench.common import machine_info, pin_one_core
+from kinlearn.bench.fa_pool import execute_curves
+from kinlearn.bench.fa_results import (  # noqa: F401 - reached_at: part of this module's API
+    merge_results,
+    reached_at,
+    spread,
+    summarize_variant,
+    write_partial,
+)
 from kinlearn.cli_util import parse_overrides, parse_value
 from kinlearn.errors import ConfigError
 from kinlearn.functions import NAMES, TestFunction, get_function
-from kinlearn.interrupt import sigterm_as_interrupt
 from kinlearn.learning import RegressionSpec, create_regressor, discover
 
 CROSS2D = {"iterations": 20000, "noise": 0.05, "noise_kind": "uniform", "grid": 41}
@@ -128,13 +131,6 @@ def _learner_spec(fn: TestFunction, seed: int) -> RegressionSpec:
     return RegressionSpec(n_in=fn.dims, n_out=1, lower=fn.lower, upper=fn.upper, seed=seed)
 
 
-def _stats(values: Sequence[float]) -> dict[str, float] | None:
-    vals = [float(v) for v in values]
-    if not vals:
-        return None
-    return {"median": statistics.median(vals), "min": min(vals), "max": max(vals)}
-
-
 # ---------------------------------------------------------------------------- curves
 def run_curve(learner: str, params: dict[str, Any], fn: TestFunction, *, seed: int,
               iterations: int, eval_every: int, X_test: np.ndarray, y_test: np.ndarray,
@@ -171,45 +167,6 @@ def run_curve(learner: str, params: dict[str, Any], fn: TestFunction, *, seed: i
         start = stop
     return {"seed": seed, "curve": rows, "samples_per_s": iterations / train_wall,
             "samples_per_s_cpu": iterations / max(train_cpu, 1e-12)}
-
-
-def reached_at(curve: Sequence[dict[str, Any]], key: str, target: float) -> int | None:
-    """The first evaluation iteration whose ``key`` error is below ``target``."""
-    for row in curve:
-        if key in row and row[key] < target:
-            return int(row["iteration"])
-    return None
-
-
-def summarize_variant(runs: Sequence[dict[str, Any]], target: float, measure: str,
-                      checkpoints: Sequence[int]) -> dict[str, Any]:
-    """Median/min/max curves, reach iterations and counts over the runs of one variant."""
-    key = f"{measure}_error"
-    iters = [row["iteration"] for row in runs[0]["curve"]]
-    curves: dict[str, list[dict[str, float] | None]] = {}
-    for field in ("train_error", "test_error", "n_rfs"):
-        if field not in runs[0]["curve"][0]:
-            continue
-        curves[field] = [_stats([r["curve"][i][field] for r in runs]) for i in range(len(iters))]
-    reach = {m: [reached_at(r["curve"], f"{m}_error", target) for r in runs]
-             for m in ("train", "test") if f"{m}_error" in runs[0]["curve"][0]}
-    hits = reach.get(measure, [None] * len(runs))
-    final = runs[0]["curve"][-1]
-    return {
-        "runs": len(runs),
-        "measure": key,
-        "reached_at": hits,
-        "reached": {str(c): sum(1 for h in hits if h is not None and h <= c)
-                    for c in checkpoints},
-        "reached_at_stats": _stats([h for h in hits if h is not None]),
-        "reached_at_other_measure": {m: v for m, v in reach.items() if m != measure},
-        "final": {f: _stats([r["curve"][-1][f] for r in runs]) for f in final
-                  if f != "iteration"},
-        "samples_per_s": _stats([r["samples_per_s"] for r in runs]),
-        "samples_per_s_cpu": _stats([r["samples_per_s_cpu"] for r in runs]),
-        "iterations": iters,
-        "curves": curves,
-    }
 
 
 def figure_curves(path: str, fn_label: str, result: dict[str, Any], target: float,
@@ -256,71 +213,6 @@ def figure_curves(path: str, fn_label: str, result: dict[str, Any], target: floa
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
-
-
-_JOIN_KEYS = ("learner", "function", "dims", "iterations", "eval_every", "test_points",
-              "target", "measure", "noise")
-
-
-def merge_results(results: Sequence[dict[str, Any]], names: Sequence[str]) -> dict[str, Any]:
-    """One curves result holding the variants of several; labels name what differs.
-
-    Variants with the same learner parameters are one variant: their runs (other seeds,
-    e.g. run by two invocations side by side, or the finished runs of an interrupted one)
-    are joined and summarized again. The files must share the protocol (function,
-    dimension, iterations, evaluation interval, test set, target, noise); a seed that
-    occurs twice in one variant is an error, since the joined runs must be independent.
-    """
-    if not results or any(r.get("protocol") != "curves" for r in results):
-        raise ConfigError("--from-json merges results of the curves protocol only",
-                          field="from_json", expected="JSON written by the curves protocol")
-    first = results[0]
-    for name, r in zip(names, results):
-        for key in _JOIN_KEYS:
-            if r.get(key) != first.get(key):
-                raise ConfigError(f"--from-json: {name} has {key} = {r.get(key)!r}, but "
-                                  f"{names[0]} has {first.get(key)!r}; only runs of one "
-                                  "protocol can be merged", source=name, field=key,
-                                  value=r.get(key), expected=repr(first.get(key)))
-    groups: dict[str, dict[str, Any]] = {}
-    for name, r in zip(names, results):
-        for label, v in r["variants"].items():
-            g = groups.setdefault(repr(sorted(v["params"].items())),
-                                  {"params": v["params"], "rows": [], "sources": [],
-                                   "label": label})
-            seen = {row["seed"] for row in g["rows"]}
-            for row in v["per_run"]:
-                if row["seed"] in seen:
-                    raise ConfigError(f"--from-json: seed {row['seed']} of variant {label!r} "
-                                      f"is in {name} and in {', '.join(g['sources'])}; "
-                                      "joined runs must have distinct seeds", source=name,
-                                      field="seeds", value=row["seed"],
-                                      expected="each seed once per variant")
-                seen.add(row["seed"])
-            g["rows"].extend(v["per_run"])
-            g["sources"].append(name)
-    keys = sorted({k for g in groups.values() for k in g["params"]})
-    differing = [k for k in keys
-                 if len({repr(g["params"].get(k)) for g in groups.values()}) > 1]
-    merged = {k: v for k, v in first.items() if k not in ("variants", "complete")}
-    checkpoints = sorted({int(c) for r in results for c in r["reach_checkpoints"]})
-    merged["reach_checkpoints"] = checkpoints
-    merged["variants"] = {}
-    for g in groups.values():
-        rows = sorted(g["rows"], key=lambda row: row["seed"])
-        label = ",".join(f"{k}={g['params'][k]}" for k in differing if k in g["params"])
-        if not label:
-            label = g["label"] if len(groups) == 1 else f"{g['sources'][0]}:{g['label']}"
-        merged["variants"][label] = {
-            "params": g["params"], "seeds": [row["seed"] for row in rows],
-            "joined_from": g["sources"],
-            **summarize_variant(rows, first["target"], first["measure"], checkpoints),
-            "per_run": rows}
-    merged["runs"] = max(v["runs"] for v in merged["variants"].values())
-    merged["seeds"] = sorted({s for v in merged["variants"].values() for s in v["seeds"]})
-    merged["complete"] = all(r.get("complete", True) for r in results)
-    merged["merged_from"] = list(names)
-    return merged
 
 
 # --------------------------------------------------------------------------- cross2d
@@ -433,7 +325,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                     f"{row['n_rfs']} RFs, {row['samples_per_s']:.0f} samples/s")
                 rows.append(row)
             out[label] = {"params": params, "runs": rows,
-                          **{k: _stats([r[k] for r in rows]) for k in
+                          **{k: spread([r[k] for r in rows]) for k in
                              ("nmse", "n_rfs", "samples_per_s", "samples_per_s_cpu")}}
             if args.figure and last is not None and len(out) == 1:
                 G, g, pred = last
@@ -461,7 +353,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                   y_test=y_test, noise=noise, noise_kind=noise_kind)
         done: dict[str, list[dict[str, Any]]] = {label: [] for label, _ in labelled}
         out = {}
-        for label, row in _execute_curves(args.learner, fn, jobs, kw, workers):
+        for label, row in execute_curves(run_curve, args.learner, fn, jobs, kw, workers):
             hit = reached_at(row["curve"], f"{args.measure}_error", args.target)
             last = row["curve"][-1]
             rows = done[label]
@@ -490,67 +382,3 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     result["complete"] = True
     result.update(machine_info([info.distribution]))
     return result
-
-
-def _curve_job(learner: str, fn: TestFunction, label: str, params: dict[str, Any], seed: int,
-               kw: dict[str, Any]) -> tuple[str, dict[str, Any]]:
-    return label, run_curve(learner, params, fn, seed=seed, **kw)
-
-
-def _pin_worker(cores: Any) -> None:
-    """Pool initializer: take the next core of the queue and pin this worker to it."""
-    try:
-        os.sched_setaffinity(0, {cores.get_nowait()})
-    except (AttributeError, OSError, queue.Empty):
-        pass
-
-
-def _execute_curves(learner: str, fn: TestFunction, jobs: list[tuple[str, dict[str, Any], int]],
-                    kw: dict[str, Any], workers: int):
-    """Yield (label, run) for every job: in order with one worker, else as runs finish.
-
-    With ``workers`` > 1 each run is a job of a pool of spawned processes, each pinned to a
-    core of its own (cycling through the allowed ones). The runs do not depend on each
-    other, so they are the same as in one process; only their timings differ.
-    """
-    if workers == 1 or len(jobs) <= 1:
-        for label, params, seed in jobs:
-            yield label, run_curve(learner, params, fn, seed=seed, **kw)
-        return
-    import multiprocessing as mp
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-
-    ctx = mp.get_context("spawn")
-    try:
-        allowed = sorted(os.sched_getaffinity(0))
-    except AttributeError:
-        allowed = []
-    cores = ctx.Queue()
-    for i in range(workers):
-        if allowed:
-            cores.put(allowed[i % len(allowed)])
-    pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx,
-                               initializer=_pin_worker, initargs=(cores,))
-    with sigterm_as_interrupt():
-        try:
-            pending = {pool.submit(_curve_job, learner, fn, label, params, seed, kw)
-                       for label, params, seed in jobs}
-            while pending:
-                finished, pending = wait(pending, return_when=FIRST_COMPLETED)
-                for f in finished:
-                    yield f.result()
-        except BaseException:
-            for p in list(getattr(pool, "_processes", {}).values()):
-                p.terminate()
-            pool.shutdown(wait=False, cancel_futures=True)
-            raise
-    pool.shutdown(wait=True)
-
-
-def write_partial(result: dict[str, Any], path: str) -> None:
-    """Write the finished runs so far to ``path`` atomically ("complete": false)."""
-    import json
-
-    from kinlearn.learning.persistence import atomic_write_bytes
-
-    atomic_write_bytes(path, (json.dumps(result, indent=2, default=float) + "\n").encode())
