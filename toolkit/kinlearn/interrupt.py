@@ -29,3 +29,13 @@ def sigterm_as_interrupt() -> Iterator[None]:
         yield
     finally:
         signal.signal(signal.SIGTERM, previous)
+
+
+def stop_pool(pool: Any) -> None:
+    """Terminate a ProcessPoolExecutor's workers now and drop its queued jobs.
+
+    ``shutdown`` alone waits for the running jobs, which can take minutes.
+    """
+    for p in list(getattr(pool, "_processes", {}).values()):
+        p.terminate()
+    pool.shutdown(wait=False, cancel_futures=True)

@@ -84,7 +84,10 @@ def rls_step(P: np.ndarray, B: np.ndarray, u: np.ndarray, y: np.ndarray, lam: fl
         for i in range(d):
             B[i, o] += pu[i] * r
     # P is symmetric, so u^T P = (P u)^T: P -= pu pu^T / denom, kept exactly symmetric.
-    if lam == 1.0:  # the usual case: v / 1 is v, so skipping the division changes no bit
+    # Without forgetting (lam 1, the usual case) the division is skipped: v / 1 is v, the same
+    # bits. Two loops, because a test inside one loop measured as slow as dividing
+    # (/work/diag/s9/rls_ab2.py: 0.46 against 0.43 us per RF update, d = 11).
+    if lam == 1.0:
         for a in range(d):
             ga = pu[a] * inv
             for b in range(a, d):

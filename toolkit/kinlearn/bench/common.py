@@ -6,11 +6,13 @@ import json
 import os
 import platform
 import statistics
+import time
 from collections.abc import Sequence
 from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+from kinlearn.errors import ConfigError
 from kinlearn.learning.persistence import atomic_write_bytes
 
 
@@ -51,12 +53,20 @@ def summarize(values: Sequence[float]) -> dict[str, float]:
             "repeats": len(values)}
 
 
+def _json_text(result: dict[str, Any]) -> str:
+    return json.dumps(result, indent=2, default=float)
+
+
+def save_json(result: dict[str, Any], path: str) -> None:
+    """Write the result to ``path`` atomically."""
+    atomic_write_bytes(path, (_json_text(result) + "\n").encode())
+
+
 def write_json(result: dict[str, Any], path: str | None) -> None:
     """Print the result; also write it atomically to ``path`` if given."""
-    text = json.dumps(result, indent=2, default=float)
-    print(text)
+    print(_json_text(result))
     if path:
-        atomic_write_bytes(path, (text + "\n").encode())
+        save_json(result, path)
 
 
 def _cpu_busy_times(text: str) -> dict[int, tuple[int, int]]:
@@ -92,8 +102,6 @@ def pin_one_core(sample_s: float = 0.25) -> int | None:
     ``KINLEARN_BENCH_CPU`` names one explicitly. Returns the core, or None where the
     platform cannot pin.
     """
-    import time
-
     try:
         allowed = sorted(os.sched_getaffinity(0))
     except (AttributeError, OSError):
@@ -101,8 +109,6 @@ def pin_one_core(sample_s: float = 0.25) -> int | None:
     forced = os.environ.get("KINLEARN_BENCH_CPU", "").strip()
     if forced:
         if not forced.isdigit() or int(forced) not in allowed:
-            from kinlearn.errors import ConfigError
-
             raise ConfigError(f"KINLEARN_BENCH_CPU = {forced!r}: expected one of the CPUs "
                               f"this process may use, {allowed}", source="environment",
                               field="KINLEARN_BENCH_CPU", value=forced,

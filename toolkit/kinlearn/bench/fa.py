@@ -31,14 +31,13 @@ from typing import Any
 
 import numpy as np
 
-from kinlearn.bench.common import machine_info, pin_one_core
+from kinlearn.bench.common import machine_info, pin_one_core, save_json
 from kinlearn.bench.fa_pool import execute_curves
 from kinlearn.bench.fa_results import (  # noqa: F401 - reached_at: part of this module's API
     merge_results,
     reached_at,
     spread,
     summarize_variant,
-    write_partial,
 )
 from kinlearn.cli_util import parse_overrides, parse_value
 from kinlearn.errors import ConfigError
@@ -276,7 +275,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                           merged["target"], merged["measure"])
             merged["figure"] = args.figure
         return merged
-    workers = max(1, int(getattr(args, "workers", 1) or 1))
+    workers = args.workers
     if workers == 1:
         pin_one_core()  # (with workers, each worker pins itself to a core of its own)
     protocol = args.protocol
@@ -364,13 +363,12 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                 f"{last['train_error']:.4f}" + (f", test {last['test_error']:.4f}"
                                                  if "test_error" in last else "")
                 + f", {last['n_rfs']} RFs, {row['samples_per_s']:.0f} samples/s")
-            out = {lab: {"params": prm,
-                         **summarize_variant(done[lab], args.target, args.measure, checkpoints),
-                         "per_run": done[lab]}
-                   for lab, prm in labelled if done[lab]}
+            out[label] = {"params": dict(labelled)[label],
+                          **summarize_variant(rows, args.target, args.measure, checkpoints),
+                          "per_run": rows}
             if partial_path:  # every finished run is kept if the invocation stops
-                write_partial({**result, **header, "variants": out, "complete": False},
-                              partial_path)
+                save_json({**result, **header, "variants": out, "complete": False}, partial_path)
+        out = {label: out[label] for label, _ in labelled if label in out}  # variant order
         result.update({**header, "variants": out})
         first = next(iter(out.values()))
         result["samples_per_s"] = first["samples_per_s"]["median"]

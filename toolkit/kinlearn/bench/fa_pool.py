@@ -8,7 +8,7 @@ from collections.abc import Callable, Iterator
 from typing import Any
 
 from kinlearn.functions import TestFunction
-from kinlearn.interrupt import sigterm_as_interrupt
+from kinlearn.interrupt import sigterm_as_interrupt, stop_pool
 
 
 def _curve_job(run_fn: Callable[..., dict[str, Any]], learner: str, fn: TestFunction,
@@ -64,8 +64,6 @@ def execute_curves(run_fn: Callable[..., dict[str, Any]], learner: str, fn: Test
                 for f in finished:
                     yield f.result()
         except BaseException:
-            for p in list(getattr(pool, "_processes", {}).values()):
-                p.terminate()
-            pool.shutdown(wait=False, cancel_futures=True)
+            stop_pool(pool)
             raise
     pool.shutdown(wait=True)

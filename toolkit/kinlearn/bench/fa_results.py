@@ -1,14 +1,12 @@
-"""Results of ``kinlearn bench fa``'s curves protocol: summaries, joined runs, partial files."""
+"""Results of ``kinlearn bench fa``'s curves protocol: summaries and joined runs."""
 
 from __future__ import annotations
 
-import json
 import statistics
 from collections.abc import Sequence
 from typing import Any
 
 from kinlearn.errors import ConfigError
-from kinlearn.learning.persistence import atomic_write_bytes
 
 
 def spread(values: Sequence[float]) -> dict[str, float] | None:
@@ -121,8 +119,3 @@ def merge_results(results: Sequence[dict[str, Any]], names: Sequence[str]) -> di
     merged["complete"] = all(r.get("complete", True) for r in results)
     merged["merged_from"] = list(names)
     return merged
-
-
-def write_partial(result: dict[str, Any], path: str) -> None:
-    """Write the finished runs so far to ``path`` atomically ("complete": false)."""
-    atomic_write_bytes(path, (json.dumps(result, indent=2, default=float) + "\n").encode())

@@ -14,7 +14,6 @@ from typing import Any
 
 from kinlearn.cli_util import parse_overrides
 from kinlearn.errors import ConfigError, KinlearnError
-from kinlearn.interrupt import sigterm_as_interrupt
 from kinlearn.experiment.results import (
     completed_runs,
     run_dir,
@@ -22,6 +21,7 @@ from kinlearn.experiment.results import (
     write_curve,
     write_json,
 )
+from kinlearn.interrupt import sigterm_as_interrupt, stop_pool
 from kinlearn.learning.persistence import atomic_write_bytes, save
 from kinlearn.scenario import (
     Scenario,
@@ -232,9 +232,7 @@ def _parallel(sc_dict: dict[str, Any], todo: list[int], out: Path, workers: int,
                 for f in finished:
                     results[futures[f]] = f.result()
     except KeyboardInterrupt:
-        for p in list(getattr(pool, "_processes", {}).values()):
-            p.terminate()
-        pool.shutdown(wait=False, cancel_futures=True)
+        stop_pool(pool)
         raise
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
