@@ -4,6 +4,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from kinlearn.cli import main
 from kinlearn.experiment.results import read_curve
 from kinlearn.learning import load
@@ -23,7 +25,13 @@ def test_results_folder_layout_and_resume(tmp_path, capsys):
         assert m in summary["median"]
     curve = read_curve(out / "runs" / "000" / "curve.csv")
     assert list(curve["train_step"]) == [100.0, 200.0]
-    assert all(0.0 < v < 90.0 for v in curve["dir_err_deg"])
+    # an angle in (0, 180] deg; after 100 training steps a linear model can point the
+    # inverse more than 90 deg off (measured: 104 deg on one host), so no tighter bound here
+    assert all(0.0 < v <= 180.0 for v in curve["dir_err_deg"])
+    # the summary's figures are the runs' last test phase
+    finals = [read_curve(out / "runs" / f"00{i}" / "curve.csv")["dir_err_deg"][-1] for i in (0, 1)]
+    assert summary["median"]["dir_err_deg"] == pytest.approx(sum(finals) / 2, rel=1e-5)  # the CSV keeps 6 digits
+    assert summary["min"]["dir_err_deg"] == pytest.approx(min(finals), rel=1e-5)
     assert load(out / "runs" / "001" / "model.npz").name == "linear"
     assert (out / "figures" / "final_boxplots.png").is_file()
     assert (out / "figures" / "learning_curves.png").is_file()
