@@ -22,12 +22,18 @@ confidence bounds. Modules, one concept each:
 * :mod:`kinlearn_lwpr.model`, :mod:`kinlearn_lwpr.jacobian`, :mod:`kinlearn_lwpr.regressor`
 """
 
-from kinlearn.learning import LearnerPlugin, LearnerSpec, RegressionSpec
+from pathlib import Path
 
-from kinlearn_lwpr.jacobian import LwprJacobian
-from kinlearn_lwpr.model import LwprModel
-from kinlearn_lwpr.params import LwprParams
-from kinlearn_lwpr.regressor import LwprRegressor
+from kinlearn.numba_cache import drop_stale_cache
+
+drop_stale_cache(Path(__file__).resolve().parent)  # before any compiled module is imported
+
+from kinlearn.learning import LearnerPlugin, LearnerSpec, RegressionSpec  # noqa: E402
+
+from kinlearn_lwpr.jacobian import LwprJacobian  # noqa: E402
+from kinlearn_lwpr.model import LwprModel  # noqa: E402
+from kinlearn_lwpr.params import LwprParams  # noqa: E402
+from kinlearn_lwpr.regressor import LwprRegressor  # noqa: E402
 
 
 def make_jacobian_learner(spec: LearnerSpec, params: LwprParams) -> LwprJacobian:

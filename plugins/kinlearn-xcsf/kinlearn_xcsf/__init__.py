@@ -8,9 +8,11 @@ The population is a preallocated structure of arrays; every per-sample step is
 compiled with Numba.
 """
 
-from kinlearn_xcsf.cache_guard import drop_stale_cache
+from pathlib import Path
 
-drop_stale_cache()  # before any compiled module is imported
+from kinlearn.numba_cache import drop_stale_cache
+
+drop_stale_cache(Path(__file__).resolve().parent)  # before any compiled module is imported
 
 from kinlearn.learning import LearnerPlugin, LearnerSpec, RegressionSpec  # noqa: E402
 

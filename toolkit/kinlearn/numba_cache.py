@@ -1,10 +1,17 @@
-"""Drops Numba's on-disk cache of this package when any of its source files changed.
+"""Drops a package's Numba on-disk cache when any of its source files changed.
 
 Numba (``cache=True``) checks only the source file of the function it loads, not the
-files of the functions compiled into it: after an edit of, say, ``ga.py`` the cached
+files of the functions compiled into it: after an edit of, say, ``ga.py`` a cached
 ``system.learn_step`` keeps running the old GA. Hashing all sources of the package
 at import and clearing the cache when the hash differs keeps the compiled code in step
-with the sources. Costs one read of the package's ~100 kB of sources per import.
+with the sources. Costs one read of the package's sources per import.
+
+Public API for plugin authors: call it at the top of the plugin package's ``__init__``,
+before any compiled module is imported::
+
+    from pathlib import Path
+    from kinlearn.numba_cache import drop_stale_cache
+    drop_stale_cache(Path(__file__).resolve().parent)
 """
 
 from __future__ import annotations
@@ -12,11 +19,12 @@ from __future__ import annotations
 import hashlib
 from pathlib import Path
 
-PACKAGE = Path(__file__).resolve().parent
-STAMP = "kinlearn_xcsf.sources.sha1"
+__all__ = ["drop_stale_cache", "sources_digest"]
+
+STAMP = "kinlearn.sources.sha1"
 
 
-def sources_digest(package: Path = PACKAGE) -> str:
+def sources_digest(package: Path) -> str:
     """SHA-1 over the names and contents of the package's ``*.py`` files."""
     h = hashlib.sha1()
     for path in sorted(package.glob("*.py")):
@@ -25,7 +33,7 @@ def sources_digest(package: Path = PACKAGE) -> str:
     return h.hexdigest()
 
 
-def drop_stale_cache(package: Path = PACKAGE) -> bool:
+def drop_stale_cache(package: Path) -> bool:
     """Delete the package's Numba cache files if the sources changed; True if it did.
 
     Only the default cache location (``__pycache__`` beside the sources) is handled;

@@ -1,6 +1,6 @@
-"""The Numba cache is dropped when any source of the package changes."""
+"""kinlearn.numba_cache: a package's Numba cache is dropped when any of its sources changes."""
 
-from kinlearn_xcsf.cache_guard import drop_stale_cache
+from kinlearn.numba_cache import drop_stale_cache
 
 
 def test_cache_is_dropped_exactly_when_a_source_changes(tmp_path):
