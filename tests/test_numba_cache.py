@@ -20,3 +20,10 @@ def test_cache_is_dropped_exactly_when_a_source_changes(tmp_path):
     (tmp_path / "ga.py").write_text("x = 3\n")  # a dependency changed, not system.py
     assert drop_stale_cache(tmp_path)
     assert not kept.exists()
+
+
+def test_a_file_of_the_package_names_its_folder(tmp_path):
+    (tmp_path / "core.py").write_text("x = 1\n")
+    assert drop_stale_cache(tmp_path / "core.py")  # no stamp yet
+    assert (tmp_path / "__pycache__" / "kinlearn.sources.sha1").is_file()
+    assert not drop_stale_cache(tmp_path)  # the same package, unchanged

@@ -29,7 +29,8 @@ def test_results_folder_layout_and_resume(tmp_path, capsys):
     # inverse more than 90 deg off (measured: 104 deg on one host), so no tighter bound here
     assert all(0.0 < v <= 180.0 for v in curve["dir_err_deg"])
     # the summary's figures are the runs' last test phase
-    finals = [read_curve(out / "runs" / f"00{i}" / "curve.csv")["dir_err_deg"][-1] for i in (0, 1)]
+    finals = [curve["dir_err_deg"][-1],
+              read_curve(out / "runs" / "001" / "curve.csv")["dir_err_deg"][-1]]
     assert summary["median"]["dir_err_deg"] == pytest.approx(sum(finals) / 2, rel=1e-5)  # the CSV keeps 6 digits
     assert summary["min"]["dir_err_deg"] == pytest.approx(min(finals), rel=1e-5)
     assert load(out / "runs" / "001" / "model.npz").name == "linear"

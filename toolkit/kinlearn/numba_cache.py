@@ -9,9 +9,8 @@ with the sources. Costs one read of the package's sources per import.
 Public API for plugin authors: call it at the top of the plugin package's ``__init__``,
 before any compiled module is imported::
 
-    from pathlib import Path
     from kinlearn.numba_cache import drop_stale_cache
-    drop_stale_cache(Path(__file__).resolve().parent)
+    drop_stale_cache(__file__)
 """
 
 from __future__ import annotations
@@ -33,12 +32,16 @@ def sources_digest(package: Path) -> str:
     return h.hexdigest()
 
 
-def drop_stale_cache(package: Path) -> bool:
+def drop_stale_cache(package: str | Path) -> bool:
     """Delete the package's Numba cache files if the sources changed; True if it did.
 
+    ``package`` is the package's folder or a file in it (the package's ``__file__``).
     Only the default cache location (``__pycache__`` beside the sources) is handled;
     an unwritable location is left alone (Numba then compiles in memory anyway).
     """
+    package = Path(package).resolve()
+    if package.is_file():
+        package = package.parent
     cache = package / "__pycache__"
     stamp = cache / STAMP
     digest = sources_digest(package)

@@ -22,11 +22,9 @@ confidence bounds. Modules, one concept each:
 * :mod:`kinlearn_lwpr.model`, :mod:`kinlearn_lwpr.jacobian`, :mod:`kinlearn_lwpr.regressor`
 """
 
-from pathlib import Path
-
 from kinlearn.numba_cache import drop_stale_cache
 
-drop_stale_cache(Path(__file__).resolve().parent)  # before any compiled module is imported
+drop_stale_cache(__file__)  # before any compiled module is imported
 
 from kinlearn.learning import LearnerPlugin, LearnerSpec, RegressionSpec  # noqa: E402
 

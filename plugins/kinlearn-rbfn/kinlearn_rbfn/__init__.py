@@ -6,11 +6,9 @@ Installed, it registers the learner ``rbfn`` (entry point group ``kinlearn.learn
     learner = create("rbfn", spec, grid=3, sigma=0.25)
 """
 
-from pathlib import Path
-
 from kinlearn.numba_cache import drop_stale_cache
 
-drop_stale_cache(Path(__file__).resolve().parent)  # before any compiled module is imported
+drop_stale_cache(__file__)  # before any compiled module is imported
 
 from kinlearn_rbfn.grid import Grid  # noqa: E402
 from kinlearn_rbfn.jacobian import RbfnJacobian  # noqa: E402

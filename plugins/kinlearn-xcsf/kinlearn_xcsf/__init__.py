@@ -8,11 +8,9 @@ The population is a preallocated structure of arrays; every per-sample step is
 compiled with Numba.
 """
 
-from pathlib import Path
-
 from kinlearn.numba_cache import drop_stale_cache
 
-drop_stale_cache(Path(__file__).resolve().parent)  # before any compiled module is imported
+drop_stale_cache(__file__)  # before any compiled module is imported
 
 from kinlearn.learning import LearnerPlugin, LearnerSpec, RegressionSpec  # noqa: E402
 
