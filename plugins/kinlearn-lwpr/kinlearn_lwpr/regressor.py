@@ -72,3 +72,11 @@ class LwprRegressor:
     def rfs_per_output(self) -> list[int]:
         """Number of RFs of each output's sub-model."""
         return self.model.rfs_per_output
+
+    def get_state(self) -> dict[str, FloatArray]:
+        """All RFs and statistics as arrays (the model's state, as the Jacobian learner's)."""
+        return self.model.get_state()
+
+    def set_state(self, state: dict[str, FloatArray]) -> None:
+        """Restore :meth:`get_state` output."""
+        self.model.set_state(state)

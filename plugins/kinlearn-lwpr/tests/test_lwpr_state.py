@@ -43,3 +43,24 @@ def test_foreign_state_is_rejected(planar2_samples):
     del broken["proj"]
     with pytest.raises(ValueError, match="proj"):
         a.set_state(broken)
+
+
+def test_regressor_state_round_trip_continues_identically():
+    from kinlearn.learning import RegressionSpec
+    from kinlearn_lwpr.regressor import LwprRegressor
+
+    rng = np.random.default_rng(3)
+    X = rng.uniform(-1, 1, (1500, 2))
+    y = np.sin(3 * X[:, :1]) * X[:, 1:]
+    spec = RegressionSpec(2, 1, (-1.0, -1.0), (1.0, 1.0))
+    a = LwprRegressor(spec, LwprParams(init_D=25.0))
+    for x, t in zip(X[:1000], y[:1000]):
+        a.learn_one(x, t)
+    b = LwprRegressor(spec, LwprParams(init_D=25.0))
+    b.set_state(a.get_state())
+    assert b.rfs_per_output == a.rfs_per_output and a.n_rfs > 5
+    for x, t in zip(X[1000:], y[1000:]):
+        a.learn_one(x, t)
+        b.learn_one(x, t)
+    for x in X[:30]:
+        np.testing.assert_array_equal(a.predict_one(x), b.predict_one(x))

@@ -120,3 +120,23 @@ class RbfnRegressor:
     def n_rfs(self) -> int:
         """Number of neurons k^n."""
         return self.grid.size
+
+    def get_state(self) -> dict[str, FloatArray]:
+        """The local models and their RLS gain matrices as arrays."""
+        return {"theta": self.theta.copy(), "P": self.P.copy()}
+
+    def set_state(self, state: dict[str, FloatArray]) -> None:
+        """Restore :meth:`get_state` output (checked against this network's shapes)."""
+        expected = {"theta": self.theta.shape, "P": self.P.shape}
+        for key, shape in expected.items():
+            if key not in state:
+                raise ValueError(f"rbfn regressor state lacks {key!r}; it has {sorted(state)}")
+            if np.shape(state[key]) != shape:
+                raise ValueError(f"rbfn regressor state {key!r} has shape {np.shape(state[key])}, "
+                                 f"this network needs {shape} (grid {self.params.grid}^"
+                                 f"{self.spec.n_in})")
+        theta = np.array(state["theta"], dtype=np.float64)
+        P = np.array(state["P"], dtype=np.float64)
+        if not (np.isfinite(theta).all() and np.isfinite(P).all()):
+            raise ValueError("rbfn regressor state holds non-finite theta or P")
+        self.theta, self.P = theta, P

@@ -40,3 +40,31 @@ def test_linear_local_models_reproduce_a_plane(trainer):
     for x in rng.uniform((-0.9, 0.1), (0.9, 1.9), size=(20, 2)):
         np.testing.assert_allclose(reg.predict_one(x), A @ x + 0.1, atol=1e-3 if trainer == "rls"
                                    else 2e-2)
+
+
+def test_state_round_trip_continues_identically_and_bad_states_are_refused():
+    rng = np.random.default_rng(4)
+    spec = RegressionSpec(2, 1, (0.0, 0.0), (1.0, 1.0), 0)
+    X = rng.uniform(0, 1, (400, 2))
+    y = np.sin(4 * X[:, :1]) + X[:, 1:]
+    a = RbfnRegressor(spec, RbfnParams(grid=5, sigma=0.2))
+    for x, t in zip(X[:200], y[:200]):
+        a.learn_one(x, t)
+    b = RbfnRegressor(spec, RbfnParams(grid=5, sigma=0.2))
+    b.set_state(a.get_state())
+    for x, t in zip(X[200:], y[200:]):
+        a.learn_one(x, t)
+        b.learn_one(x, t)
+    for x in X[:20]:
+        np.testing.assert_array_equal(a.predict_one(x), b.predict_one(x))
+    before = b.get_state()
+    other = RbfnRegressor(spec, RbfnParams(grid=4, sigma=0.2)).get_state()
+    with pytest.raises(ValueError, match="'theta' has shape"):
+        b.set_state(other)
+    with pytest.raises(ValueError, match="lacks 'P'"):
+        b.set_state({"theta": before["theta"]})
+    bad = dict(before, P=np.full_like(before["P"], np.nan))
+    with pytest.raises(ValueError, match="non-finite"):
+        b.set_state(bad)
+    for key, value in b.get_state().items():  # a refused state leaves the model unchanged
+        np.testing.assert_array_equal(value, before[key])

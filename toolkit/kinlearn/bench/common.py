@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import platform
+import resource
 import statistics
 import time
 from collections.abc import Sequence
@@ -45,6 +46,52 @@ def machine_info(plugins: Sequence[str] = ()) -> dict[str, Any]:
         "python": platform.python_version(),
         "versions": versions,
     }
+
+
+def _proc_status_mib(key: str) -> float | None:
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith(key + ":"):
+                return int(line.split()[1]) / 1024.0  # kB
+    except (OSError, ValueError, IndexError):
+        pass
+    return None
+
+
+def current_rss_mib() -> float | None:
+    """This process' resident set size now [MiB] (Linux /proc; None elsewhere)."""
+    return _proc_status_mib("VmRSS")
+
+
+def _maxrss_mib(who: int) -> float:
+    scale = 1.0 / 1024.0 if platform.system() == "Linux" else 1.0 / (1024.0 * 1024.0)
+    return resource.getrusage(who).ru_maxrss * scale
+
+
+def state_bytes(state: dict[str, Any] | None) -> int | None:
+    """Bytes of a learner's ``get_state()`` arrays: the size of the learned model itself."""
+    if state is None:
+        return None
+    import numpy as np
+
+    return int(sum(np.asarray(v).nbytes for v in state.values()))
+
+
+def memory_info(**extra: Any) -> dict[str, Any]:
+    """The memory part of a benchmark JSON, in MiB.
+
+    ``peak_rss_mib`` is this process' largest resident set so far (imports and the
+    benchmark's own data included); ``peak_rss_children_mib`` the largest of its
+    finished worker processes (0 when it had none). ``extra`` adds benchmark-specific
+    entries (e.g. ``model_bytes``).
+    """
+    peak = _proc_status_mib("VmHWM")  # the same accounting as VmRSS
+    out: dict[str, Any] = {
+        "peak_rss_mib": peak if peak is not None else _maxrss_mib(resource.RUSAGE_SELF),
+        "peak_rss_children_mib": _maxrss_mib(resource.RUSAGE_CHILDREN),
+    }
+    out.update({k: v for k, v in extra.items() if v is not None})
+    return out
 
 
 def summarize(values: Sequence[float]) -> dict[str, float]:

@@ -23,7 +23,7 @@ from typing import Any, cast
 
 import numpy as np
 
-from kinlearn.bench.common import machine_info, pin_one_core, summarize
+from kinlearn.bench.common import machine_info, memory_info, pin_one_core, summarize
 from kinlearn.control import (
     DEFAULT_SOLVER,
     available_solvers,
@@ -209,5 +209,6 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         "notes": "solves_per_s: median over repeats of controller.step on the trajectory "
                  "problems (one core); results also holds the near_limit set; reach_loop "
                  "times kinlearn.control.reach with the analytic Jacobian, Pinocchio included",
+        "memory": memory_info(),
         **machine_info(),
     }

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from kinlearn.bench.common import machine_info, pin_one_core, summarize
+from kinlearn.bench.common import machine_info, memory_info, pin_one_core, summarize
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -221,5 +221,6 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         out["full_linear_run"] = {"wall_s": wall, "cpu_s": cpu, "control_steps": steps,
                                   "final": final, "engine": "direct"}
     out["load_after"] = _load()
+    out["memory"] = memory_info()
     out.update(machine_info())
     return out

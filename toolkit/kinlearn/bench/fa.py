@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from kinlearn.bench.common import machine_info, pin_one_core, save_json
+from kinlearn.bench.common import machine_info, memory_info, pin_one_core, save_json, state_bytes
 from kinlearn.bench.fa_pool import execute_curves
 from kinlearn.bench.fa_results import (  # noqa: F401 - reached_at: part of this module's API
     merge_results,
@@ -164,8 +164,12 @@ def run_curve(learner: str, params: dict[str, Any], fn: TestFunction, *, seed: i
             row["test_error"] = float(np.mean(np.abs(_predict(reg, X_test) - y_test)))
         rows.append(row)
         start = stop
-    return {"seed": seed, "curve": rows, "samples_per_s": iterations / train_wall,
-            "samples_per_s_cpu": iterations / max(train_cpu, 1e-12)}
+    get_state = getattr(reg, "get_state", None)
+    out = {"seed": seed, "curve": rows, "samples_per_s": iterations / train_wall,
+           "samples_per_s_cpu": iterations / max(train_cpu, 1e-12)}
+    if get_state is not None:
+        out["model_bytes"] = state_bytes(get_state())
+    return out
 
 
 def figure_curves(path: str, fn_label: str, result: dict[str, Any], target: float,
@@ -233,9 +237,13 @@ def run_cross2d(learner: str, params: dict[str, Any], fn: TestFunction, *, seed:
     pred = _predict(reg, G)
     pred_wall = time.perf_counter() - t0
     mse = float(np.mean((pred - g) ** 2))
-    return ({"seed": seed, "nmse": mse / float(np.var(g)), "mse": mse, "n_rfs": int(reg.n_rfs),
-             "samples_per_s": iterations / wall, "samples_per_s_cpu": iterations / max(cpu, 1e-12),
-             "predictions_per_s": G.shape[0] / pred_wall}, (G, g, pred))
+    row = {"seed": seed, "nmse": mse / float(np.var(g)), "mse": mse, "n_rfs": int(reg.n_rfs),
+           "samples_per_s": iterations / wall, "samples_per_s_cpu": iterations / max(cpu, 1e-12),
+           "predictions_per_s": G.shape[0] / pred_wall}
+    get_state = getattr(reg, "get_state", None)
+    if get_state is not None:
+        row["model_bytes"] = state_bytes(get_state())
+    return row, (G, g, pred)
 
 
 def figure_cross2d(path: str, grid: int, G: np.ndarray, g: np.ndarray, pred: np.ndarray,
@@ -325,7 +333,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                 rows.append(row)
             out[label] = {"params": params, "runs": rows,
                           **{k: spread([r[k] for r in rows]) for k in
-                             ("nmse", "n_rfs", "samples_per_s", "samples_per_s_cpu")}}
+                             ("nmse", "n_rfs", "samples_per_s", "samples_per_s_cpu",
+                              "model_bytes") if all(k in r for r in rows)}}
             if args.figure and last is not None and len(out) == 1:
                 G, g, pred = last
                 figure_cross2d(args.figure, args.grid, G, g, pred,
@@ -378,5 +387,6 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     if args.figure:
         result["figure"] = args.figure
     result["complete"] = True
+    result["memory"] = memory_info()
     result.update(machine_info([info.distribution]))
     return result

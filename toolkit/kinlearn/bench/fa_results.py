@@ -51,6 +51,8 @@ def summarize_variant(runs: Sequence[dict[str, Any]], target: float, measure: st
                   if f != "iteration"},
         "samples_per_s": spread([r["samples_per_s"] for r in runs]),
         "samples_per_s_cpu": spread([r["samples_per_s_cpu"] for r in runs]),
+        **({"model_bytes": spread([r["model_bytes"] for r in runs])}
+           if all("model_bytes" in r for r in runs) else {}),
         "iterations": iters,
         "curves": curves,
     }

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from kinlearn.bench.common import machine_info, pin_one_core, summarize
+from kinlearn.bench.common import machine_info, memory_info, pin_one_core, summarize
 
 MODES = ("ideal", "stereo", "pointcloud")
 
@@ -194,5 +194,6 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     out["n_rfs"] = 0 if base.learner.name == "analytic" else None
     plugins = () if base.learner.name in ("analytic", "linear") else (
         f"kinlearn-{base.learner.name}",)
+    out["memory"] = memory_info()
     out["machine"] = machine_info(plugins)
     return out

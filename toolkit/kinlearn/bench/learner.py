@@ -8,7 +8,14 @@ from typing import Any
 
 import numpy as np
 
-from kinlearn.bench.common import machine_info, pin_one_core, summarize
+from kinlearn.bench.common import (
+    current_rss_mib,
+    machine_info,
+    memory_info,
+    pin_one_core,
+    state_bytes,
+    summarize,
+)
 from kinlearn.cli_util import parse_overrides
 from kinlearn.jacobian_metrics import errors_at
 from kinlearn.kinematics import TaskKinematics
@@ -46,6 +53,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     for s in samples[: args.warmup]:
         learner.learn(s)
         learner.jacobian(s.q)
+    rss_warm = current_rss_mib()
     rates, cpu_rates = [], []
     for r in range(args.repeats):
         chunk = samples[args.warmup + r * args.samples: args.warmup + (r + 1) * args.samples]
@@ -55,6 +63,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
             learner.jacobian(s.q)
         rates.append(len(chunk) / (time.perf_counter() - t0))
         cpu_rates.append(len(chunk) / max(time.process_time() - c0, 1e-9))
+    rss_timed = current_rss_mib()
     rng = np.random.default_rng(args.seed + 2)
     qs = rng.uniform(robot.lower, robot.upper, size=(500, robot.n_joints))
     errs, dir_errs = errors_at(learner.jacobian, tk.jacobian, qs)
@@ -79,5 +88,21 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         "dir_err_deg_note": "mean direction error of the learned J's inverse, angle(J J_hat^+ e, "
                             "e), at the same q (kinlearn.jacobian_metrics)",
         "plugin_distribution": info.distribution,
+        "memory": _memory(learner, rss_warm, rss_timed),
         **machine_info([info.distribution]),
     }
+
+
+def _memory(learner: Any, rss_warm: float | None, rss_timed: float | None) -> dict[str, Any]:
+    """The model's own size and the process' memory around the timed repeats."""
+    model = state_bytes(learner.get_state())
+    n_rfs = int(learner.n_rfs)
+    growth = None if rss_warm is None or rss_timed is None else rss_timed - rss_warm
+    return memory_info(
+        model_bytes=model,
+        model_bytes_per_rf=model / n_rfs if model is not None and n_rfs > 0 else None,
+        rss_growth_mib_timed=growth,
+        note="model_bytes: the arrays of get_state(), i.e. the learned model; "
+             "rss_growth_mib_timed: resident-set change over the timed repeats (the model "
+             "grows by its new RFs; a leak would show here); peak_rss_mib: the whole "
+             "process, imports and the benchmark's sample stream included")
