@@ -27,8 +27,14 @@ from kinlearn.testing.streams import TaskPositions, kinematic_stream
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the learner benchmark."""
     parser.add_argument("name", help="learner plugin name")
-    parser.add_argument("--robot", default="arm7")
-    parser.add_argument("--task-space", default="cartesian", choices=["cartesian", "egocentric"])
+    parser.add_argument("--robot", default=None, help="default: arm7 (or the scenario's)")
+    parser.add_argument("--task-space", default=None, choices=["cartesian", "egocentric"],
+                        help="default: cartesian (or the scenario's)")
+    parser.add_argument("--scenario", default=None, metavar="SCENARIO",
+                        help="take robot, task space and learner parameters from this "
+                             "scenario (name or path; its learner must be NAME); --set "
+                             "overrides its parameters, e.g. the thesis configuration: "
+                             "kinlearn bench learner xcsf --scenario arm7-cartesian-xcsf")
     parser.add_argument("--samples", type=int, default=20000, help="samples per repeat")
     parser.add_argument("--warmup", type=int, default=20000,
                         help="samples learned before timing (fills the model)")
@@ -42,8 +48,11 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     """Time learn(sample) + jacobian(q) per sample over repeats; report the median."""
     pin_one_core()
     params = parse_overrides(args.set)
-    robot = load_robot(args.robot)
-    tk = TaskKinematics.of(robot, args.task_space)
+    if args.scenario is not None:
+        robot, tk, params = _from_scenario(args, params)
+    else:
+        robot = load_robot(args.robot or "arm7")
+        tk = TaskKinematics.of(robot, args.task_space or "cartesian")
 
     spec = robot.spec(n_task=tk.dim, seed=args.seed)
     learner = create(args.name, spec, **params)
@@ -72,8 +81,9 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         "benchmark": "learner",
         "learner": args.name,
         "params": params,
-        "robot": args.robot,
-        "task_space": args.task_space,
+        "scenario": args.scenario,
+        "robot": robot.name,
+        "task_space": tk.task_map.name,
         "samples_trained": total,
         "samples_per_s": summarize(rates)["median"],
         "samples_per_s_repeats": summarize(rates),
@@ -91,6 +101,28 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         "memory": _memory(learner, rss_warm, rss_timed),
         **machine_info([info.distribution]),
     }
+
+
+def _from_scenario(args: argparse.Namespace, overrides: dict[str, Any]
+                   ) -> tuple[Any, TaskKinematics, dict[str, Any]]:
+    """Robot, task kinematics and learner params of ``--scenario`` (``--set`` on top)."""
+    from kinlearn.errors import ConfigError
+    from kinlearn.experiment.setup import robot_of, task_kinematics_of
+    from kinlearn.scenario import load_scenario
+
+    sc = load_scenario(args.scenario)
+    where = f"--scenario {args.scenario}"
+    if sc.learner.name != args.name:
+        raise ConfigError(f"{where}: its learner.name is {sc.learner.name!r}, but the benchmark "
+                          f"was asked for {args.name!r}", source=where, field="learner.name",
+                          value=sc.learner.name, expected=repr(args.name))
+    for opt, given in (("--robot", args.robot), ("--task-space", args.task_space)):
+        if given is not None:
+            raise ConfigError(f"{opt} {given} and {where} both name the problem: give one",
+                              source="<command line>", field=opt, value=given,
+                              expected=f"no {opt} with --scenario")
+    robot = robot_of(sc)
+    return robot, task_kinematics_of(sc, robot), {**sc.learner.params, **overrides}
 
 
 def _memory(learner: Any, rss_warm: float | None, rss_timed: float | None) -> dict[str, Any]:

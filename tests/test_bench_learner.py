@@ -1,0 +1,27 @@
+"""``kinlearn bench learner NAME --scenario S``: the scenario's problem and parameters."""
+
+import json
+
+from kinlearn.cli import main
+from kinlearn.scenario import load_scenario
+
+
+def test_the_scenario_supplies_task_space_and_params_and_set_overrides_them(tmp_path):
+    out = tmp_path / "bench.json"
+    assert main(["bench", "learner", "rbfn", "--scenario", "arm7-egocentric-rbfn",
+                 "--set", "sigma=0.3", "--samples", "100", "--warmup", "100",
+                 "--repeats", "1", "--json", str(out)]) == 0
+    data = json.loads(out.read_text())
+    expected = {**load_scenario("arm7-egocentric-rbfn").learner.params, "sigma": 0.3}
+    assert data["params"] == expected and data["params"]["grid"] == 3
+    assert (data["scenario"], data["robot"], data["task_space"]) == (
+        "arm7-egocentric-rbfn", "arm7", "egocentric")
+
+
+def test_a_scenario_of_another_learner_or_a_second_problem_is_refused(capsys):
+    assert main(["bench", "learner", "rbfn", "--scenario", "arm7-cartesian-xcsf"]) == 2
+    err = capsys.readouterr().err
+    assert "learner.name is 'xcsf'" in err and "asked for 'rbfn'" in err
+    assert main(["bench", "learner", "rbfn", "--scenario", "arm7-cartesian-rbfn",
+                 "--task-space", "egocentric"]) == 2
+    assert "--task-space egocentric and --scenario arm7-cartesian-rbfn" in capsys.readouterr().err
