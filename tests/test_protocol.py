@@ -118,9 +118,11 @@ def test_the_test_interval_does_not_change_training():
 def test_test_secondary_gain_is_checked():
     from kinlearn.errors import ConfigError
 
-    with pytest.raises(ConfigError, match="needs controller.secondary: center"):
-        parts_of(_short("arm7-cartesian-linear", **{"protocol.test_secondary_gain": 0.1,
-                                                    "controller.secondary": "none"}), 0)
+    with pytest.raises(ConfigError, match=r"arm7-cartesian-linear\.yaml .*protocol\."
+                       r"test_secondary_gain must be null unless controller\.secondary is center"
+                       r".*'none'; add --set protocol\.test_secondary_gain=null"):
+        _short("arm7-cartesian-linear", **{"protocol.test_secondary_gain": 0.1,
+                                           "controller.secondary": "none"})
     with pytest.raises(ConfigError, match="must be >= 0"):
         _short("arm7-cartesian-linear", **{"protocol.test_secondary_gain": -1.0})
 

@@ -114,3 +114,35 @@ def test_learner_set_rebuilds_each_model_with_other_params_and_its_state(linear_
     assert json.loads(out.read_text())["learner_params"] == {"forgetting": 0.9}
     # the saved models themselves are untouched
     assert retest(linear_results, [7])["rows"] == base["rows"]
+
+
+def test_after_runs_1_into_a_two_run_folder_figures_and_retest_cover_the_summarized_run(
+        linear_results, tmp_path, monkeypatch):
+    import shutil
+
+    import kinlearn.experiment.report as report
+
+    out = tmp_path / "lin"
+    shutil.copytree(linear_results, out)
+    assert main(["run", "arm7-cartesian-linear", "--runs", "1", "--out", str(out), *FAST]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert [r["index"] for r in summary["runs"]] == [0]
+    read = []
+    real_read = report.read_curve
+    monkeypatch.setattr(report, "read_curve", lambda p: read.append(p.parent.name) or real_read(p))
+    report.make_figures(out)
+    assert read == ["000"]  # run 001 is on disk but not in the summary
+    rows = retest(out, [424242])["rows"]
+    assert [r["run"] for r in rows] == [0]
+    assert rows[0]["pe"] == pytest.approx(summary["runs"][0]["final"]["pe"], rel=1e-12)
+    assert [r["run"] for r in retest(out, [424242], runs=[0, 1])["rows"]] == [0, 1]
+
+
+def test_an_icub_results_folder_is_refused_by_name(tmp_path):
+    folder = tmp_path / "icub"
+    (folder / "runs" / "000").mkdir(parents=True)
+    (folder / "runs" / "000" / "model.npz").write_bytes(b"")
+    (folder / "scenario.yaml").write_text("experiment: icub-visual-servoing\nname: x\n")
+    with pytest.raises(ConfigError, match="experiment 'icub-visual-servoing'; kinlearn retest "
+                                          "tests the arm scenarios"):
+        retest(folder, [424242])

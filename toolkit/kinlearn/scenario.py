@@ -428,6 +428,12 @@ def _check_values(sc: Scenario, source: str) -> None:
         if c.rho + c.w0 <= 0:
             raise _bad(source, "controller.rho", c.rho,
                        "> 0 when controller.w0 is 0 (rho + w0 > 0: a strictly convex QP)")
+    gain = sc.protocol.test_secondary_gain
+    if gain is not None and c.secondary != "center":
+        raise _bad(source, "protocol.test_secondary_gain", gain,
+                   "null unless controller.secondary is center",
+                   f"it is the test phases' joint-centre gain, and controller.secondary is "
+                   f"{c.secondary!r}; add --set protocol.test_secondary_gain=null")
     vp = sc.task_space.viewpoint
     if len(vp) != 3 or not all(math.isfinite(v) for v in vp):
         raise _bad(source, "task_space.viewpoint", vp, "3 finite numbers [x, y, z] in m")

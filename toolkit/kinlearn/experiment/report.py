@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from kinlearn.errors import ConfigError
-from kinlearn.experiment.results import read_curve
+from kinlearn.experiment.results import read_curve, summarized_runs
 from kinlearn.learning.persistence import atomic_write_bytes
 
 LABELS = {"gr": "goals reached [%]", "pe": "path efficiency [%]", "ae_deg": "angular error [deg]",
@@ -54,7 +54,9 @@ def make_figures(out: Path) -> list[Path]:
     plt.close(fig)
     written.append(figs / "final_boxplots.png")
 
-    curves = [read_curve(p) for p in sorted((out / "runs").glob("*/curve.csv"))]
+    covered = summarized_runs(summary)  # the summary's runs only (--runs N can cover fewer)
+    curves = [read_curve(p) for p in sorted((out / "runs").glob("*/curve.csv"))
+              if covered is None or int(p.parent.name) in covered]
     curves = [c for c in curves if len(c.get("train_step", [])) > 0]
     if curves:
         n = min(len(c["train_step"]) for c in curves)

@@ -55,9 +55,18 @@ def completed_runs(out: Path) -> dict[int, dict[str, Any]]:
     return done
 
 
+def summarized_runs(summary: dict[str, Any]) -> list[int] | None:
+    """Run indices a summary covers (None for a summary written before it recorded them)."""
+    runs = summary.get("runs", [])
+    if not all("index" in r for r in runs):
+        return None
+    return [int(r["index"]) for r in runs]
+
+
 def summarize(scenario_name: str, results: list[dict[str, Any]]) -> dict[str, Any]:
-    """summary.json: per run seed + final metrics; median, q25, q75, min, max over runs."""
-    runs = [{"seed": r["seed"], "final": {m: r["final"][m] for m in METRICS if m in r["final"]}}
+    """summary.json: per run seed (and run index) + final metrics; median, q25, q75, min, max."""
+    runs = [{"seed": r["seed"], **({"index": r["index"]} if "index" in r else {}),
+             "final": {m: r["final"][m] for m in METRICS if m in r["final"]}}
             for r in results]
     out: dict[str, Any] = {"scenario": scenario_name, "runs": runs}
     for stat, fn in (("median", np.median), ("q25", lambda a: np.percentile(a, 25)),
