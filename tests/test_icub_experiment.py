@@ -49,6 +49,20 @@ def test_any_learner_plugin_by_name(tmp_path):
     assert model.jacobian(np.zeros(6)).shape == (3, 6)
     assert json.loads((tmp_path / "summary.json").read_text())["runs"][0]["seed"] == 0
 
+    # kinlearn validate measures the saved model against the servo chain's Pinocchio Jacobian
+    from kinlearn.icub.description import servo_robot
+    from kinlearn.jacobian_metrics import errors_at
+    from kinlearn.kinematics import TaskKinematics
+    from kinlearn.validate import validate_model
+
+    report = validate_model(tmp_path / "runs/000/model.npz", n=30, seed=3)
+    assert report["robot"] == "icub-visual-servoing" and report["task_space"] == "cartesian"
+    truth = TaskKinematics.of(servo_robot(), "cartesian")
+    lo, hi = model.spec.lower, model.spec.upper
+    qs = np.random.default_rng(3).uniform(lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo), (30, 6))
+    errs, _ = errors_at(model.jacobian, truth.jacobian, qs)
+    assert report["jac_err_mean"] == pytest.approx(float(errs.mean()), rel=1e-12)
+
 
 def test_session_stereo_renders_once_per_tick_and_resets():
     from kinlearn.icub.session import ServoSession

@@ -38,6 +38,10 @@ def validate_model(path: str | Path, *, robot: str | None = None, task_space: st
     kind = task_space or extra.get("task_space", "cartesian")
     if robot is None and extra.get("joints") and extra.get("ee_frame"):   # a URDF run's chain
         r = from_urdf(robot_name, joints=extra["joints"], ee_frame=extra["ee_frame"])
+    elif robot_name == "icub-visual-servoing":   # the iCub experiment's chain: the ball centre
+        from kinlearn.icub.description import servo_robot   # in the head frame (Pinocchio)
+
+        r = servo_robot()
     else:
         r = load_robot(robot_name)
     for key, given in (("robot", robot), ("task_space", task_space)):

@@ -31,6 +31,9 @@ from kinlearn.resources import robots_dir
 from kinlearn.robots import Robot, from_urdf, load_robot
 
 CATALOG_ROBOT = "icub-left-arm-neck"
+#: name of :func:`servo_robot`; a saved iCub model's header names it, and ``kinlearn validate``
+#: rebuilds the chain from it.
+SERVO_ROBOT = "icub-visual-servoing"
 """The catalog robot whose six joints the servoing scene drives."""
 
 BALL_FRAME = "ball"
@@ -346,5 +349,5 @@ def servo_robot(*, meshes: bool = False, additions: Additions | None = None) -> 
     path = scene_urdf(base, additions, meshes=meshes)
     return from_urdf(path, joints=base.joints, ee_frame=BALL_FRAME, root=base.root,
                      ref_frame=HEAD_FRAME, default=list(base.default),
-                     name="icub-visual-servoing",
+                     name=SERVO_ROBOT,
                      summary="iCub left arm + neck, ball centre in the head frame (thesis ch. 9)")

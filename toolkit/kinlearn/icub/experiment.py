@@ -33,6 +33,7 @@ import yaml
 
 from kinlearn.errors import KinlearnError
 from kinlearn.icub.config import IcubScenario, load_icub_scenario, scenario_dict
+from kinlearn.icub.description import SERVO_ROBOT
 from kinlearn.icub.session import ServoSession, TaskResult
 from kinlearn.icub.tasks import TrainingTargets, asterisk_targets
 from kinlearn.learning.persistence import atomic_write_bytes
@@ -175,7 +176,9 @@ def run_one(sc: IcubScenario, index: int, out: Path, progress: bool = True) -> d
     if session.learner is not None:
         from kinlearn.learning import save
 
-        save(session.learner, run_dir / "model.npz")
+        # the robot name `kinlearn validate` maps to the servo chain (ball centre, head frame)
+        save(session.learner, run_dir / "model.npz",
+             extra={"robot": SERVO_ROBOT, "task_space": "cartesian"})
     final = {k: float(curve[-1][k]) for k in FINAL}
     result = {"seed": seed, "final": final, "ticks": session.ticks,
               "seconds": time.perf_counter() - t0,
