@@ -146,3 +146,11 @@ def test_an_icub_results_folder_is_refused_by_name(tmp_path):
     with pytest.raises(ConfigError, match="experiment 'icub-visual-servoing'; kinlearn retest "
                                           "tests the arm scenarios"):
         retest(folder, [424242])
+
+
+def test_retest_shows_progress_on_stderr_and_the_same_numbers(linear_results, capsys):
+    quiet = retest(linear_results, [424242, 1])
+    shown = retest(linear_results, [424242, 1], progress=True)
+    err = capsys.readouterr().err
+    assert f"retest {linear_results.name}" in err and "4/4" in err
+    assert shown["rows"] == quiet["rows"]

@@ -102,7 +102,8 @@ def _cmd_retest(args: argparse.Namespace) -> int:
 
     report = retest(args.results, args.test_seed or [424242], runs=args.run,
                     overrides=parse_overrides(args.set),
-                    learner_params=parse_overrides(args.learner_set))
+                    learner_params=parse_overrides(args.learner_set),
+                    progress=not args.no_progress)
     print(f"{'test_seed':>10} {'gr':>7} {'pe':>7} {'ae_deg':>7} {'steps':>7} {'jac_err':>8} "
           f"{'dir_err':>8}   (medians over the runs)")
     for ts, m in report["median_by_test_seed"].items():
@@ -213,7 +214,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--test-seed", type=_seed, action="append",
                    help="seed of a test set (repeatable; default: 424242, the protocol's)")
     p.add_argument("--run", type=_seed, action="append",
-                   help="run index (repeatable; default: all)")
+                   help="run index (repeatable; default: the runs of the folder's summary.json)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scenario field for the test, e.g. "
                         "--set controller.secondary_gain=0.1")
@@ -222,6 +223,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "learned state, e.g. --learner-set closest_k=20 (xcsf)")
     p.add_argument("--json", help="also write every run's metrics to this JSON file")
     p.add_argument("--figure", help="also draw box plots per test set into this PNG file")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_retest)
 
     p = sub.add_parser("report", help="figures and report.html from a results folder")

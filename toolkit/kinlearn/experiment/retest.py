@@ -74,7 +74,8 @@ def with_params(model: Path, params: dict[str, Any], out: Path) -> Path:
 def retest(results: str | Path, test_seeds: Sequence[int], *,
            runs: Sequence[int] | None = None,
            overrides: dict[str, Any] | None = None,
-           learner_params: dict[str, Any] | None = None) -> dict[str, Any]:
+           learner_params: dict[str, Any] | None = None,
+           progress: bool = False) -> dict[str, Any]:
     """Final metrics of each saved model on the test set of each seed.
 
     Args:
@@ -87,6 +88,7 @@ def retest(results: str | Path, test_seeds: Sequence[int], *,
             ``{"controller.secondary_gain": 0.1}`` (the learner's fields are fixed).
         learner_params: parameters of the saved models to change for the test, e.g.
             ``{"closest_k": 20}``; each model is rebuilt with them and its saved state.
+        progress: show a progress bar (on stderr) over the model x test-set phases.
 
     Returns:
         ``{"results", "scenario", "rows": [{"run", "test_seed", gr, pe, ae_deg, steps,
@@ -119,6 +121,14 @@ def retest(results: str | Path, test_seeds: Sequence[int], *,
                               field="--run", value=missing[0])
         models = [(i, p) for i, p in models if i in set(runs)]
     rows: list[dict[str, Any]] = []
+    bar = None
+    if progress:
+        import sys
+
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(models) * len(test_seeds), desc=f"retest {folder.name}",
+                   unit="test", file=sys.stderr, dynamic_ncols=True)
     with tempfile.TemporaryDirectory(prefix="kinlearn-retest-") as tmp:
         for index, model in models:
             if learner_params:
@@ -131,6 +141,12 @@ def retest(results: str | Path, test_seeds: Sequence[int], *,
                 final = run_direct(sc, sc.seed + index).final
                 rows.append({"run": index, "test_seed": int(ts),
                              **{k: final[k] for k in COLUMNS}})
+                if bar is not None:
+                    bar.set_postfix(run=index, test_seed=int(ts), gr=f"{final['gr']:.0f}",
+                                    ae=f"{final['ae_deg']:.1f}", refresh=False)
+                    bar.update(1)
+    if bar is not None:
+        bar.close()
     medians = {int(ts): {k: float(np.median([r[k] for r in rows if r["test_seed"] == ts]))
                          for k in COLUMNS} for ts in test_seeds}
     return {"results": str(folder), "scenario": sc.name if rows else "", "rows": rows,
