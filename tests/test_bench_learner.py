@@ -25,3 +25,12 @@ def test_a_scenario_of_another_learner_or_a_second_problem_is_refused(capsys):
     assert main(["bench", "learner", "rbfn", "--scenario", "arm7-cartesian-rbfn",
                  "--task-space", "egocentric"]) == 2
     assert "--task-space egocentric and --scenario arm7-cartesian-rbfn" in capsys.readouterr().err
+
+
+def test_progress_lines_go_to_stderr_between_repeats_unless_quiet(tmp_path, capsys):
+    args = ["bench", "learner", "linear", "--samples", "50", "--warmup", "50", "--repeats", "2"]
+    assert main(args) == 0
+    err = capsys.readouterr().err
+    assert "repeat 1/2:" in err and "repeat 2/2:" in err
+    assert main([*args, "--quiet"]) == 0
+    assert "repeat" not in capsys.readouterr().err

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from typing import Any
 
@@ -42,6 +43,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="learner parameter, e.g. --set sigma=0.25")
+    parser.add_argument("--quiet", action="store_true",
+                        help="no progress lines on stderr (they are printed between the timed "
+                             "repeats, never inside one)")
 
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
@@ -59,6 +63,10 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     total = args.warmup + args.samples * args.repeats
     stream = kinematic_stream(TaskPositions(tk), spec, total, seed=args.seed + 1)
     samples = list(stream)
+    say = (lambda text: None) if args.quiet else (
+        lambda text: print(text, file=sys.stderr, flush=True))
+    say(f"bench learner {args.name}: {args.warmup} warm-up samples, then {args.repeats} timed "
+        f"repeats of {args.samples}")
     for s in samples[: args.warmup]:
         learner.learn(s)
         learner.jacobian(s.q)
@@ -72,6 +80,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
             learner.jacobian(s.q)
         rates.append(len(chunk) / (time.perf_counter() - t0))
         cpu_rates.append(len(chunk) / max(time.process_time() - c0, 1e-9))
+        say(f"  repeat {r + 1}/{args.repeats}: {rates[-1]:,.0f} samples/s, "
+            f"{int(learner.n_rfs)} RFs")
     rss_timed = current_rss_mib()
     rng = np.random.default_rng(args.seed + 2)
     qs = rng.uniform(robot.lower, robot.upper, size=(500, robot.n_joints))
