@@ -190,53 +190,6 @@ def relative_set(kern: np.ndarray, metric: np.ndarray, scal: np.ndarray, d: int,
     return within(count, limit, idx, dist), w_floor
 
 
-@outlined
-def relative_query_set(kern: np.ndarray, metric: np.ndarray, scal: np.ndarray, d: int,
-                       count: int, diag_only: bool, kind: int, z: np.ndarray, cut: float,
-                       cand: np.ndarray, n_cand: np.ndarray, cand_z: np.ndarray,
-                       idx: np.ndarray, dist: np.ndarray) -> tuple[int, float]:
-    """:func:`relative_set`, from the last update's candidates when they are enough.
-
-    They are when z is that update's input and both the nearest trustworthy RF and the
-    set's distance limit lie within the update's scan limit: every RF outside the
-    candidates is then farther than both (an update changes only RFs among its scanned
-    set, see :func:`query_set`). The distances are computed as :func:`relative_set`
-    computes them and the candidates are in slot order, so the set, its order and its
-    values are the same; otherwise a full :func:`relative_set`.
-    """
-    n = z.shape[0]
-    m = n_cand[d]
-    if m >= 0:
-        same = True
-        for i in range(n):
-            if z[i] != cand_z[i]:
-                same = False
-                break
-        if same:
-            scan = cand_z[n]
-            cached_set(kern, metric, d, diag_only, z, np.inf, cand, m, idx, dist)
-            d_t = np.inf
-            for a in range(m):
-                if scal[d, idx[a], TRUST] != 0.0 and dist[a] < d_t:
-                    d_t = dist[a]
-            if d_t <= scan:
-                w_t = activation(kind, d_t)[0]
-                if w_t <= 0.0:
-                    return 0, 0.0
-                w_floor = cut * w_t
-                limit = distance_limit(kind, w_floor) if w_floor > 0.0 else np.inf
-                if limit <= scan:
-                    na = 0
-                    for a in range(m):
-                        q = dist[a]
-                        if q <= limit:
-                            idx[na] = idx[a]
-                            dist[na] = q
-                            na += 1
-                    return na, w_floor
-    return relative_set(kern, metric, scal, d, count, diag_only, kind, z, cut, idx, dist)
-
-
 @helper
 def offset(kern: np.ndarray, d: int, k: int, z: np.ndarray, dx: np.ndarray) -> None:
     """Dx = z - c of RF (d, k)."""

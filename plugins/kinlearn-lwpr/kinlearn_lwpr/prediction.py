@@ -20,14 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from kinlearn_lwpr.compiled import entry, helper
-from kinlearn_lwpr.kernel import (
-    activation,
-    distance_limit,
-    offset,
-    query_set,
-    relative_query_set,
-    sym,
-)
+from kinlearn_lwpr.kernel import activation, distance_limit, offset, query_set, relative_set, sym
 from kinlearn_lwpr.layout import (
     BETA,
     BETA0,
@@ -73,12 +66,11 @@ def _support(kern: np.ndarray, metric: np.ndarray, scal: np.ndarray, count: np.n
              n_cand: np.ndarray, cand_z: np.ndarray) -> tuple[int, float]:
     """The query's RFs of output d and the activation they must exceed.
 
-    ``relative``: :func:`kinlearn_lwpr.kernel.relative_query_set`; else the RFs within ``limit``
+    ``relative``: :func:`kinlearn_lwpr.kernel.relative_set`; else the RFs within ``limit``
     (:func:`kinlearn_lwpr.kernel.query_set`) and the threshold ``cut`` itself.
     """
     if relative:
-        return relative_query_set(kern, metric, scal, d, count[d], diag_only, kind, z, cut, cand,
-                                  n_cand, cand_z, idx, dist)
+        return relative_set(kern, metric, scal, d, count[d], diag_only, kind, z, cut, idx, dist)
     n_act = query_set(kern, metric, d, count[d], diag_only, z, limit, cand, n_cand, cand_z,
                       idx, dist)
     return n_act, cut

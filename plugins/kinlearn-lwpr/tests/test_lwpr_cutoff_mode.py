@@ -88,30 +88,3 @@ def test_relative_is_the_absolute_rule_at_cutoff_times_the_best_trustworthy_acti
 def test_unknown_mode_is_a_clear_error():
     with pytest.raises(ConfigError, match="cutoff_mode.*'absolute' or 'relative'"):
         LwprParams(cutoff_mode="nearest")
-
-
-def test_a_query_after_an_update_reuses_its_scan_without_changing_a_bit(planar2_samples):
-    """The relative rule's set from the update's candidates equals the full pass's."""
-    import math
-
-    from kinlearn_lwpr.kernel import distance_limit, relative_set
-
-    robot, samples = planar2_samples
-    learner = _learner(robot, init_D=50.0, cutoff_mode="relative")
-    model = learner.model
-    served = 0
-    for s in samples[:1500]:
-        learner.learn(s)
-        z = learner.norm.inputs(s.q)
-        cached = learner.jacobian(s.q)
-        scan = model.work.cand_z[z.shape[0]]
-        for d in range(3):  # would the candidates serve output d? (the rule's condition)
-            kern, metric, _, _, scal, count = model.store.kernel_args()
-            n, w_floor = relative_set(kern, metric, scal, d, count[d], True, L.GAUSSIAN, z,
-                                      model.cfg[L.C_CUTOFF], model.work.idx, model.work.dist)
-            if n and w_floor > 0:
-                d_t = -2.0 * math.log(w_floor / model.cfg[L.C_CUTOFF])
-                served += d_t <= scan and distance_limit(L.GAUSSIAN, w_floor) <= scan
-        model.work.invalidate()  # the same query by a full pass
-        np.testing.assert_array_equal(cached, learner.jacobian(s.q))
-    assert served > 1500, served  # most outputs of most queries took the cached path
