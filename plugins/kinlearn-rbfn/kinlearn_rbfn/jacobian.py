@@ -23,6 +23,7 @@ from kinlearn_rbfn import kernels, updates
 from kinlearn_rbfn.compiled import jit
 from kinlearn_rbfn.grid import Grid
 from kinlearn_rbfn.params import RbfnParams
+from kinlearn_rbfn.state import checked
 
 #: Samples whose |dq|^2 is below this [rad^2/s^2] carry no information on J and are skipped.
 MIN_EXCITATION_SQ = 1e-18
@@ -285,19 +286,10 @@ class RbfnJacobian:
 
     def set_state(self, state: dict[str, FloatArray]) -> None:
         """Restore a state from :meth:`get_state` (checked against this network's shapes)."""
-        expected = {"beta": self.beta.shape, "P": self.P.shape, "counts": self.counts.shape}
-        for key, shape in expected.items():
-            if key not in state:
-                raise ValueError(f"rbfn state lacks {key!r}; it has {sorted(state)}")
-            got = np.shape(state[key])
-            if got != shape:
-                raise ValueError(f"rbfn state {key!r} has shape {got}, this network needs {shape}"
-                                 f" (grid {self.params.grid}^{self.spec.n_joints})")
-        beta = np.array(state["beta"], dtype=np.float64)
-        P = np.array(state["P"], dtype=np.float64)
-        if not (np.isfinite(beta).all() and np.isfinite(P).all()):
-            raise ValueError("rbfn state holds non-finite beta or P")
-        self.beta, self.P = beta, P
+        arrays = checked(state, {"beta": self.beta.shape, "P": self.P.shape,
+                                 "counts": self.counts.shape},
+                         "rbfn state", f"{self.params.grid}^{self.spec.n_joints}")
+        self.beta, self.P = arrays["beta"], arrays["P"]
         self.counts = np.array(state["counts"], dtype=np.int64)
         self.n_samples = int(state.get("n_samples", 0))
         self.active_sum = int(state.get("active_sum", 0))

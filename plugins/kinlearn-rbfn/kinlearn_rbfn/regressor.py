@@ -15,6 +15,7 @@ from kinlearn.learning import FloatArray, RegressionSpec
 from kinlearn_rbfn import kernels
 from kinlearn_rbfn.grid import Grid
 from kinlearn_rbfn.params import RbfnParams
+from kinlearn_rbfn.state import checked
 
 
 class RbfnRegressor:
@@ -127,16 +128,6 @@ class RbfnRegressor:
 
     def set_state(self, state: dict[str, FloatArray]) -> None:
         """Restore :meth:`get_state` output (checked against this network's shapes)."""
-        expected = {"theta": self.theta.shape, "P": self.P.shape}
-        for key, shape in expected.items():
-            if key not in state:
-                raise ValueError(f"rbfn regressor state lacks {key!r}; it has {sorted(state)}")
-            if np.shape(state[key]) != shape:
-                raise ValueError(f"rbfn regressor state {key!r} has shape {np.shape(state[key])}, "
-                                 f"this network needs {shape} (grid {self.params.grid}^"
-                                 f"{self.spec.n_in})")
-        theta = np.array(state["theta"], dtype=np.float64)
-        P = np.array(state["P"], dtype=np.float64)
-        if not (np.isfinite(theta).all() and np.isfinite(P).all()):
-            raise ValueError("rbfn regressor state holds non-finite theta or P")
-        self.theta, self.P = theta, P
+        arrays = checked(state, {"theta": self.theta.shape, "P": self.P.shape},
+                         "rbfn regressor state", f"{self.params.grid}^{self.spec.n_in}")
+        self.theta, self.P = arrays["theta"], arrays["P"]
