@@ -136,6 +136,21 @@ def _cmd_report(args: argparse.Namespace) -> int:
     return report_command(args)
 
 
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from kinlearn.experiment.compare import compare, plot_compare, table
+    from kinlearn.experiment.results import write_json
+
+    report = compare(args.results, args.label or None)
+    print(table(report))
+    if args.json:
+        write_json(Path(args.json), report)
+    if args.figure:
+        print(f"figure: {plot_compare(report, args.figure)}")
+    return 0
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     from kinlearn.bench.common import write_json
 
@@ -229,6 +244,16 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("report", help="figures and report.html from a results folder")
     p.add_argument("results", help="results folder written by `kinlearn run`")
     p.set_defaults(func=_cmd_report)
+
+    p = sub.add_parser("compare", help="results folders side by side: finals, paired runs, curves",
+                       formatter_class=_Formatter)
+    p.add_argument("results", nargs="+", help="two or more `kinlearn run` folders; the first is "
+                                               "the reference of the paired counts")
+    p.add_argument("--label", action="append", help="a name per folder, in order "
+                                                    "(default: the folder names)")
+    p.add_argument("--figure", help="also draw the median curves into this PNG file")
+    p.add_argument("--json", help="also write the comparison to this JSON file")
+    p.set_defaults(func=_cmd_compare)
 
     p = sub.add_parser("bench", help="benchmarks (JSON out)")
     bsub = p.add_subparsers(dest="bench", required=True)

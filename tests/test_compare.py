@@ -1,0 +1,50 @@
+"""``kinlearn compare``: results folders side by side."""
+
+import json
+
+import numpy as np
+import pytest
+from kinlearn.cli import main
+from kinlearn.errors import ConfigError
+from kinlearn.experiment.compare import compare
+
+FAST = ["--runs", "2", "--set", "protocol.train_steps=600", "--set", "protocol.test_every=300",
+        "--set", "protocol.test_tasks=8", "--no-progress"]
+
+
+@pytest.fixture(scope="module")
+def folders(tmp_path_factory):
+    root = tmp_path_factory.mktemp("compare")
+    for name in ("linear", "analytic"):
+        assert main(["run", f"arm7-cartesian-{name}", "--out", str(root / name), *FAST]) == 0
+    return root / "linear", root / "analytic"
+
+
+def test_finals_and_paired_counts_follow_the_summaries(folders, tmp_path, capsys):
+    lin, ana = folders
+    out, fig = tmp_path / "cmp.json", tmp_path / "cmp.png"
+    assert main(["compare", str(lin), str(ana), "--label", "lin", "--label", "J",
+                 "--json", str(out), "--figure", str(fig)]) == 0
+    text = capsys.readouterr().out
+    assert "| lin | 2 |" in text and "| J | 2 |" in text and "J against lin" in text
+    report = json.loads(out.read_text())
+    runs = {k: json.loads((f / "summary.json").read_text())["runs"] for k, f in (("lin", lin),
+                                                                                  ("J", ana))}
+    ae = [r["final"]["ae_deg"] for r in runs["J"]]
+    assert report["final"]["J"]["ae_deg"]["median"] == pytest.approx(float(np.median(ae)))
+    wins = sum(b["final"]["ae_deg"] < a["final"]["ae_deg"] for a, b in zip(runs["lin"], runs["J"]))
+    assert report["paired"]["J"]["ae_deg"] == wins == 2  # the true Jacobian reaches straighter
+    assert report["paired"]["J"]["seeds"] == 2
+    assert fig.stat().st_size > 10_000
+
+
+def test_bad_arguments_are_clear_errors(folders, tmp_path):
+    lin, ana = folders
+    with pytest.raises(ConfigError, match="two or more"):
+        compare([lin])
+    with pytest.raises(ConfigError, match="one distinct label per folder"):
+        compare([lin, ana], ["a"])
+    with pytest.raises(ConfigError, match="one distinct label per folder"):
+        compare([lin, ana], ["a", "a"])
+    with pytest.raises(ConfigError, match="not a results folder"):
+        compare([lin, tmp_path])

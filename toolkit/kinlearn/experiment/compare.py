@@ -1,0 +1,162 @@
+"""``kinlearn compare DIR DIR ...``: results folders side by side (table, paired runs, curves).
+
+Learners are compared on the same protocol: each folder's final metrics (median and
+quartiles over the runs its summary.json covers), how many runs of the same seed beat the
+first folder's (the reference), and one figure with every folder's median learning curve
+and its q25-q75 band (thesis Figs. 8.7-8.9 on one set of axes).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from kinlearn.errors import ConfigError
+from kinlearn.experiment.results import METRICS, read_curve, run_dir, summarized_runs
+
+#: metrics where a lower value is better (for the paired counts)
+LOWER_IS_BETTER = ("ae_deg", "steps", "jac_err", "dir_err_deg")
+CURVE_METRICS = ("gr", "pe", "ae_deg", "steps", "n_rfs", "jac_err")
+
+
+def _summary(folder: Path) -> dict[str, Any]:
+    path = folder / "summary.json"
+    if not path.is_file():
+        raise ConfigError(f"{folder}: not a results folder (no summary.json)", source=str(folder),
+                          field="results", value=str(folder),
+                          expected="a folder written by `kinlearn run`")
+    try:
+        summary = json.loads(path.read_text())
+        runs = summary["runs"]
+    except (ValueError, KeyError, TypeError) as exc:
+        raise ConfigError(f"{path}: unreadable summary ({exc})", source=str(path),
+                          field="summary.json") from exc
+    if not runs:
+        raise ConfigError(f"{path}: no finished run to compare", source=str(path), field="runs")
+    return summary
+
+
+def _curves(folder: Path, summary: dict[str, Any]) -> list[dict[str, np.ndarray]]:
+    covered = summarized_runs(summary)
+    paths = ([run_dir(folder, i) / "curve.csv" for i in covered] if covered is not None
+             else sorted((folder / "runs").glob("*/curve.csv")))
+    curves = [read_curve(p) for p in paths if p.is_file()]
+    return [c for c in curves if len(c.get("train_step", [])) > 0]
+
+
+def _spread(values: Sequence[float]) -> dict[str, float]:
+    v = np.asarray(values, dtype=float)
+    return {"median": float(np.median(v)), "q25": float(np.percentile(v, 25)),
+            "q75": float(np.percentile(v, 75)), "min": float(v.min()), "max": float(v.max())}
+
+
+def compare(folders: Sequence[str | Path], labels: Sequence[str] | None = None
+            ) -> dict[str, Any]:
+    """Final metrics of each folder, and runs paired by seed against the first one.
+
+    Args:
+        folders: results folders of ``kinlearn run`` (two or more; the first is the reference).
+        labels: a name per folder (default: the folder names).
+
+    Returns:
+        ``{"labels", "folders", "final": {label: {metric: spread}}, "runs": {label: n},
+        "paired": {label: {"seeds": n, metric: runs better than the reference}}}``; a metric
+        is left out where a folder's runs do not all have it.
+
+    Raises:
+        ConfigError: fewer than two folders, labels of another count or repeated, a folder
+            that is not a results folder.
+    """
+    paths = [Path(f) for f in folders]
+    if len(paths) < 2:
+        raise ConfigError("compare needs two or more results folders", source="<command line>",
+                          field="results", value=[str(p) for p in paths],
+                          expected="DIR DIR [DIR ...]")
+    names = list(labels) if labels else [p.name for p in paths]
+    if len(names) != len(paths) or len(set(names)) != len(names):
+        raise ConfigError(f"--label: {names} for {len(paths)} folders; expected one distinct "
+                          "label per folder", source="<command line>", field="--label",
+                          value=names, expected=f"{len(paths)} distinct labels")
+    summaries = {n: _summary(p) for n, p in zip(names, paths)}
+    final: dict[str, dict[str, dict[str, float]]] = {}
+    for name, s in summaries.items():
+        runs = s["runs"]
+        final[name] = {m: _spread([r["final"][m] for r in runs]) for m in METRICS
+                       if all(m in r["final"] for r in runs)}
+    ref = names[0]
+    ref_by_seed = {r["seed"]: r["final"] for r in summaries[ref]["runs"]}
+    paired: dict[str, dict[str, int]] = {}
+    for name in names[1:]:
+        pairs = [(ref_by_seed[r["seed"]], r["final"]) for r in summaries[name]["runs"]
+                 if r["seed"] in ref_by_seed]
+        counts = {"seeds": len(pairs)}
+        for m in METRICS:
+            if pairs and all(m in a and m in b for a, b in pairs):
+                lower = m in LOWER_IS_BETTER
+                counts[m] = sum(1 for a, b in pairs if (b[m] < a[m] if lower else b[m] > a[m]))
+        paired[name] = counts
+    return {"labels": names, "folders": [str(p) for p in paths], "reference": ref,
+            "final": final, "runs": {n: len(s["runs"]) for n, s in summaries.items()},
+            "paired": paired}
+
+
+def table(report: dict[str, Any]) -> str:
+    """The report as a Markdown table: median [q25-q75] per metric, paired counts below."""
+    metrics = [m for m in METRICS if all(m in report["final"][n] for n in report["labels"])]
+    lines = ["| folder | runs | " + " | ".join(metrics) + " |",
+             "|---|---|" + "---|" * len(metrics)]
+    for name in report["labels"]:
+        cells = []
+        for m in metrics:
+            s = report["final"][name][m]
+            cells.append(f"{s['median']:.4g} [{s['q25']:.4g}-{s['q75']:.4g}]")
+        lines.append(f"| {name} | {report['runs'][name]} | " + " | ".join(cells) + " |")
+    for name, counts in report["paired"].items():
+        better = ", ".join(f"{m} {counts[m]}" for m in metrics if m in counts and m != "n_rfs")
+        lines.append(f"\n{name} against {report['reference']}, runs of the same seed "
+                     f"({counts['seeds']}): better in {better}")
+    return "\n".join(lines)
+
+
+def plot_compare(report: dict[str, Any], path: str | Path) -> Path:
+    """Median curves and q25-q75 bands of every folder, one panel per metric."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from kinlearn.experiment.report import LABELS, _save
+
+    fig, axes = plt.subplots(2, 3, figsize=(13, 6.5))
+    for k, (name, folder) in enumerate(zip(report["labels"], report["folders"])):
+        curves = _curves(Path(folder), _summary(Path(folder)))
+        if not curves:
+            continue
+        n = min(len(c["train_step"]) for c in curves)
+        x = curves[0]["train_step"][:n] / 1000.0
+        for ax, m in zip(axes.ravel(), CURVE_METRICS):
+            if not all(m in c for c in curves):
+                continue
+            Y = np.array([c[m][:n] for c in curves])
+            med = np.median(Y, 0)
+            style = {"marker": "o"} if n == 1 else {}
+            ax.plot(x, med, color=f"C{k}", lw=1.5, label=f"{name} ({len(curves)})", **style)
+            if n > 1:
+                ax.fill_between(x, np.percentile(Y, 25, 0), np.percentile(Y, 75, 0),
+                                color=f"C{k}", alpha=0.2)
+    for ax, m in zip(axes.ravel(), CURVE_METRICS):
+        ax.set_ylabel(LABELS[m], fontsize=9)
+        ax.set_xlabel("training steps [k]", fontsize=9)
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
+    fig.suptitle("median and q25-q75 over the runs of each folder (cf. thesis Figs. 8.7-8.9)",
+                 fontsize=10)
+    fig.tight_layout()
+    out = Path(path)
+    _save(fig, out)
+    plt.close(fig)
+    return out
