@@ -94,6 +94,22 @@ def memory_info(**extra: Any) -> dict[str, Any]:
     return out
 
 
+def add_quiet(parser: Any) -> None:
+    """The benchmarks' ``--quiet`` option (no progress lines)."""
+    parser.add_argument("--quiet", action="store_true",
+                        help="no progress lines on stderr (printed between timings, never "
+                             "inside one)")
+
+
+def progress(args: Any) -> Any:
+    """A function printing one progress line to stderr, or doing nothing with ``--quiet``."""
+    import sys
+
+    if getattr(args, "quiet", False):
+        return lambda text: None
+    return lambda text: print(text, file=sys.stderr, flush=True)
+
+
 def summarize(values: Sequence[float]) -> dict[str, float]:
     """Median, min and max of repeated measurements (the machine is shared and noisy)."""
     return {"median": statistics.median(values), "min": min(values), "max": max(values),

@@ -23,7 +23,7 @@ from typing import Any, cast
 
 import numpy as np
 
-from kinlearn.bench.common import machine_info, memory_info, pin_one_core, summarize
+from kinlearn.bench.common import add_quiet, machine_info, memory_info, pin_one_core, progress, summarize
 from kinlearn.control import (
     DEFAULT_SOLVER,
     available_solvers,
@@ -51,6 +51,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--tasks", type=int, default=100,
                         help="test tasks reached for the trajectory set and the loop timing")
     parser.add_argument("--seed", type=int, default=0)
+    add_quiet(parser)
     parser.add_argument("--check", type=int, default=2000,
                         help="near-limit problems checked against scipy's solution (qp accuracy)")
 
@@ -176,6 +177,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
              else ["svd"] + [f"qp:{s}" for s in available_solvers()])
     robots = [r.strip() for r in args.robots.split(",") if r.strip()]
     results, headline, loop = [], {}, {}
+    say = progress(args)
     for name in robots:
         tk, tasks, sets = _problem_sets(name, args.solves, args.tasks, args.seed)
         checked = sets["near_limit"][: args.check]
@@ -183,6 +185,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         for spec in specs:
             for set_name, problems in sets.items():
                 res = _time_solves(spec, tk.robot, problems, args.repeats, args.solves)
+                say(f"bench control {name} {spec} {set_name}: {res['solves_per_s']:,.0f} solves/s")
                 if set_name == "near_limit" and spec.startswith("qp") and refs:
                     res.update(_errors(spec, tk.robot, checked, refs))
                 results.append({"robot": name, "controller": spec, "problems": set_name,
@@ -191,6 +194,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                     headline[f"{name}/{spec}"] = res["solves_per_s"]
         for kind in ("svd", "qp"):
             loop[f"{name}/{kind}"] = _time_reach(kind, tk, tasks, args.repeats)
+            say(f"bench control {name} reach loop {kind}: "
+                f"{loop[f'{name}/{kind}']['steps_per_s']:,.0f} steps/s")
     met = {}
     for key, rate in headline.items():
         spec = key.split("/", 1)[1]

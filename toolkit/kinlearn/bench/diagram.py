@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from kinlearn.bench.common import machine_info, memory_info, pin_one_core, summarize
+from kinlearn.bench.common import add_quiet, machine_info, memory_info, pin_one_core, progress, summarize
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -26,6 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--train-steps", type=int, default=3000,
                         help="training steps of the shortened protocol timed per repeat")
     parser.add_argument("--repeats", type=int, default=3)
+    add_quiet(parser)
     parser.add_argument("--ticks", type=int, default=5000,
                         help="ticks of the trivial-systems diagram (Drake's own overhead)")
     parser.add_argument("--full-protocol", action="store_true",
@@ -181,6 +182,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         return icub.run(args)
     pin_one_core()
     engines = [e.strip() for e in args.engines.split(",") if e.strip()]
+    say = progress(args)
     out: dict[str, Any] = {"benchmark": "diagram", "load_before": _load(), "engines": {}}
     for engine in engines:
         _time_engine("arm7-cartesian-linear", engine, 1000)   # warm up (Numba, imports)
@@ -197,6 +199,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                 "us_per_step": w["median"], "us_per_step_repeats": w,
                 "steps_per_cpu_s": 1e6 / c["median"], "cpu_us_per_step": c["median"],
                 "cpu_us_per_step_repeats": c, "final": finals}
+            say(f"bench diagram {name} {engine}: {w['median']:.1f} us/step")
     over = [drake_overhead(args.ticks) for _ in range(args.repeats)]
     out["drake_overhead_us_per_step_4_trivial_systems"] = \
         1e6 * summarize([w for w, _ in over])["median"]

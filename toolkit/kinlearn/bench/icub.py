@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from kinlearn.bench.common import machine_info, memory_info, pin_one_core, summarize
+from kinlearn.bench.common import add_quiet, machine_info, memory_info, pin_one_core, progress, summarize
 
 MODES = ("ideal", "stereo", "pointcloud")
 
@@ -36,6 +36,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="control steps per timing with rendering")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--renders", type=int, default=20, help="images per render timing")
+    add_quiet(parser)
 
 
 def _opt(args: argparse.Namespace, name: str, default: Any) -> Any:
@@ -174,6 +175,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     rticks = int(_opt(args, "rendered_ticks", 40))
     repeats = int(_opt(args, "repeats", 3))
     base = load_icub_scenario(name)
+    say = progress(args)
     out: dict[str, Any] = {"benchmark": "icub", "scenario": base.name,
                            "learner": base.learner.name, "modes": {}}
     for mode in modes:
@@ -188,6 +190,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
             "steps_per_s": summarize(sess)["median"], "session": summarize(sess),
             "diagram_steps_per_s": summarize(diag)["median"], "diagram": summarize(diag),
             "ticks": n}
+        say(f"bench icub {mode}: {out['modes'][mode]['steps_per_s']:.1f} steps/s")
     out.update(time_renders(int(_opt(args, "renders", 20))))
     out["ms_per_physics_step"] = time_physics(base, ticks)
     out["steps_per_s"] = out["modes"][modes[0]]["steps_per_s"] if modes else None

@@ -3,17 +3,18 @@
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from typing import Any
 
 import numpy as np
 
 from kinlearn.bench.common import (
+    add_quiet,
     current_rss_mib,
     machine_info,
     memory_info,
     pin_one_core,
+    progress,
     state_bytes,
     summarize,
 )
@@ -43,9 +44,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="learner parameter, e.g. --set sigma=0.25")
-    parser.add_argument("--quiet", action="store_true",
-                        help="no progress lines on stderr (they are printed between the timed "
-                             "repeats, never inside one)")
+    add_quiet(parser)
 
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
@@ -63,8 +62,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     total = args.warmup + args.samples * args.repeats
     stream = kinematic_stream(TaskPositions(tk), spec, total, seed=args.seed + 1)
     samples = list(stream)
-    say = (lambda text: None) if args.quiet else (
-        lambda text: print(text, file=sys.stderr, flush=True))
+    say = progress(args)
     say(f"bench learner {args.name}: {args.warmup} warm-up samples, then {args.repeats} timed "
         f"repeats of {args.samples}")
     for s in samples[: args.warmup]:
