@@ -85,3 +85,20 @@ def test_report_draws_folders_written_before_dir_err_was_recorded(tmp_path):
     assert "dir_err_deg" not in read_curve(csv_path)
     (out / "figures" / "learning_curves.png").unlink()
     assert out / "figures" / "learning_curves.png" in make_figures(out)
+
+
+def test_an_interrupt_of_the_worker_pool_keeps_the_runs_it_finished(tmp_path, monkeypatch):
+    """Ctrl-C with --workers 2: the summary covers every run whose result.json is on disk."""
+    import kinlearn.experiment.runner as runner
+
+    def finish_one_then_interrupt(sc_dict, todo, out, workers, bar):
+        runner.execute_run(sc_dict, todo[0], str(out), None)  # a worker finished run 000
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(runner, "_parallel", finish_one_then_interrupt)
+    out = tmp_path / "res"
+    assert main(["run", "arm7-cartesian-linear", "--runs", "3", "--workers", "2", "--out",
+                 str(out), *FAST]) == 130
+    summary = json.loads((out / "summary.json").read_text())
+    assert [r["seed"] for r in summary["runs"]] == [0]
+    assert (out / "figures" / "final_boxplots.png").is_file()

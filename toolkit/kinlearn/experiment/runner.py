@@ -149,6 +149,10 @@ def run_scenario(sc: Scenario, out: Path, *, workers: int = 1, progress: bool = 
             results.update(_parallel(sc_dict, todo, out, workers, bar))
     except KeyboardInterrupt:
         interrupted = True
+        # the runs that finished before the interrupt are on disk (result.json is written
+        # last), whichever worker or backend ran them
+        results.update({i: r for i, r in completed_runs(out).items()
+                        if i < sc.runs and i not in results})
     finally:
         bar.close()
     ordered = [results[i] for i in sorted(results)]
