@@ -153,3 +153,18 @@ def test_rls_many_equals_single_updates():
             rls_update(B1[r], P1[r], u, y, forgetting=0.95, weight=w[r])
     np.testing.assert_allclose(B, B1, rtol=1e-10)
     np.testing.assert_allclose(P, P1, rtol=1e-10)
+
+
+def test_an_overflowing_sample_or_a_non_finite_state_leaves_the_linear_model_unchanged():
+    learner = create("linear", SPEC)
+    learner.learn(Sample(np.zeros(3), np.array([0.3, -0.2, 0.1]), np.zeros(2), np.array([0.1, 0.2])))
+    before = learner.get_state()
+    huge = Sample(np.zeros(3), np.array([1e200, 1.0, 0.0]), np.zeros(2), np.array([1e200, 0.0]))
+    with pytest.raises(ValueError, match="overflows the RLS update; rejected"):
+        learner.learn(huge)
+    bad = dict(before, P=np.full_like(before["P"], np.nan))
+    with pytest.raises(ValueError, match="non-finite"):
+        learner.set_state(bad)
+    for k, v in learner.get_state().items():
+        np.testing.assert_array_equal(v, before[k])
+    assert np.isfinite(learner.jacobian(np.zeros(3))).all()

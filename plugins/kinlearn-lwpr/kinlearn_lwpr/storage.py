@@ -114,6 +114,10 @@ class RFStore:
             got = np.shape(state[name])
             if got != shape:
                 raise ValueError(f"LWPR state entry {name!r} has shape {got}, expected {shape}")
+        bad = [k for k in (*ARRAYS, "stats")
+               if not np.isfinite(np.asarray(state[k], dtype=np.float64)).all()]
+        if bad:
+            raise ValueError(f"LWPR state entries {bad} hold non-finite values")
         count = np.asarray(state["count"], dtype=np.int64).reshape(-1)
         if count.shape != (self.n_out,) or (count < 0).any() or (count > used).any():
             raise ValueError(f"LWPR state entry 'count' = {count} does not fit {used} slots "

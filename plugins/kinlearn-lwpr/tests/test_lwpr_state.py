@@ -64,3 +64,16 @@ def test_regressor_state_round_trip_continues_identically():
         b.learn_one(x, t)
     for x in X[:30]:
         np.testing.assert_array_equal(a.predict_one(x), b.predict_one(x))
+
+
+def test_a_non_finite_state_is_refused_and_the_model_kept(planar2_samples):
+    robot, samples = planar2_samples
+    a = LwprJacobian(robot.spec(3, 0), LwprParams())
+    a.learn_many(samples[:300])
+    good = a.get_state()
+    bad = {k: np.array(v, copy=True) for k, v in good.items()}
+    bad["proj"].reshape(-1)[0] = np.nan
+    with pytest.raises(ValueError, match=r"\['proj'\] hold non-finite"):
+        a.set_state(bad)
+    for k, v in a.get_state().items():
+        np.testing.assert_array_equal(v, good[k])

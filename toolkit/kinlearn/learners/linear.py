@@ -56,10 +56,17 @@ class LinearJacobian:
         """One RLS step on (dq, dx)."""
         if np.linalg.norm(sample.dq) < self.params.min_excitation:
             return
-        rls_update(self.beta, self.P, sample.dq, sample.dx, forgetting=self.params.forgetting,
-                   trace_max=self.trace_max)
+        beta, P = self.beta.copy(), self.P.copy()
+        with np.errstate(over="ignore", invalid="ignore"):  # checked below
+            rls_update(beta, P, sample.dq, sample.dx, forgetting=self.params.forgetting,
+                       trace_max=self.trace_max)
         if self.params.eig_max > 0 and self.params.forgetting < 1.0:
-            bound_eigenvalues(self.P, self.params.eig_max)
+            bound_eigenvalues(P, self.params.eig_max)
+        if not (np.isfinite(beta).all() and np.isfinite(P).all()):
+            raise ValueError(f"linear: the sample (|dq| {np.linalg.norm(sample.dq):.3g}, |dx| "
+                             f"{np.linalg.norm(sample.dx):.3g}) overflows the RLS update; "
+                             "rejected, the model is unchanged")
+        self.beta, self.P = beta, P
         self.n_samples += 1
 
     def jacobian(self, q: FloatArray) -> FloatArray:
@@ -82,6 +89,8 @@ class LinearJacobian:
         if beta.shape != self.beta.shape or P.shape != self.P.shape:
             raise ValueError(f"state shapes {beta.shape}, {P.shape} do not fit "
                              f"{self.beta.shape}, {self.P.shape}")
+        if not (np.isfinite(beta).all() and np.isfinite(P).all()):
+            raise ValueError("linear state holds non-finite beta or P")
         self.beta, self.P = beta.copy(), P.copy()
         self.n_samples = int(state["n_samples"])
 
