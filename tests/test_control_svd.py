@@ -254,3 +254,40 @@ def test_any_array_layout_and_dtype():
     np.testing.assert_allclose(
         SvdController().step(J.astype(np.float32), [0.1, 0.0, 0.2], np.zeros(7), 0.05), ref,
         atol=1e-5)
+
+
+@pytest.mark.parametrize("kind", ["svd", "qp"])
+def test_wrong_shapes_are_refused_before_the_kernels_read_them(kind):
+    from kinlearn.control import make_controller
+    from kinlearn.robots import load_robot
+
+    robot = load_robot("arm7")
+    ctrl = make_controller(kind, robot)
+    q = robot.default
+    with pytest.raises(ValueError, match="dx_des has shape"):
+        ctrl.step(np.ones((3, 7)), np.ones(2), q, 0.05)
+    with pytest.raises(ValueError, match="q has shape"):
+        ctrl.step(np.ones((3, 7)), np.ones(3), q[:5], 0.05)
+    with pytest.raises(ValueError, match="2-D"):
+        ctrl.step(np.ones(7), np.ones(3), q, 0.05)
+    if kind == "qp":
+        with pytest.raises(ValueError, match="J has 5 columns, this controller drives 7"):
+            ctrl.step(np.full((3, 5), 0.1), np.full(3, 0.1), q[:5], 0.05)
+
+
+def test_reach_refuses_a_nan_or_short_start_posture():
+    from kinlearn.control import make_controller
+    from kinlearn.control.reach import reach
+    from kinlearn.errors import NotWithinLimitsError
+    from kinlearn.kinematics import TaskKinematics
+    from kinlearn.robots import load_robot
+    from kinlearn.tasks import test_set
+
+    robot = load_robot("arm7")
+    tk = TaskKinematics.of(robot)
+    task = test_set(tk, 1, seed=3)[0]
+    ctrl = make_controller("svd", robot)
+    with pytest.raises(NotWithinLimitsError):
+        reach(tk, None, ctrl, np.full(7, np.nan), task)
+    with pytest.raises(ValueError, match=r"q has shape \(1,\); arm7 has 7 joints"):
+        reach(tk, None, ctrl, np.zeros(1), task)

@@ -81,7 +81,14 @@ class Kinematics:
         return self._q
 
     def check_limits(self, q: FloatArray, tol: float = 1e-9) -> None:
-        """Raise :class:`NotWithinLimitsError` for the first joint outside its limits."""
+        """Raise :class:`NotWithinLimitsError` for the first joint outside its limits (or NaN).
+
+        Raises:
+            ValueError: q has another number of entries than the robot has joints.
+        """
+        if np.shape(q) != (len(self.robot.joints),):
+            raise ValueError(f"q has shape {np.shape(q)}; {self.robot.name} has "
+                             f"{len(self.robot.joints)} joints")
         for name, v, lo, hi in zip(self.robot.joints, q, self.robot.lower, self.robot.upper):
             if not lo - tol <= v <= hi + tol:
                 raise NotWithinLimitsError(name, float(v), float(lo), float(hi))

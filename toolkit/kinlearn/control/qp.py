@@ -24,6 +24,7 @@ import numpy as np
 from kinlearn.control._numba import njit
 from kinlearn.control.qp_backends import DEFAULT_SOLVER, make_backend
 from kinlearn.control.secondary import NoSecondary, SecondaryConstraint
+from kinlearn.control.shapes import check_step
 from kinlearn.control.svd import _svd_kernel
 from kinlearn.errors import ConfigError
 from kinlearn.learning.types import FloatArray
@@ -178,6 +179,7 @@ class QpController:
             dq [rad/s], shape (n,), finite, with q + dq dt inside the limits.
 
         """
+        check_step(J, dx_des, q, self.n)
         st = self.stats
         st["steps"] += 1
         J = np.ascontiguousarray(J, dtype=np.float64)     # no copy if it already is

@@ -124,8 +124,8 @@ def reach(task_kin: TaskKinematics, jacobian: Callable[[FloatArray], FloatArray]
     robot = task_kin.robot
     lower, upper = robot.lower, robot.upper
     q = np.array(q0, dtype=np.float64).reshape(-1)
-    if q.shape[0] != lower.shape[0] or np.any(q < lower - 1e-9) or np.any(q > upper + 1e-9):
-        task_kin.kin.check_limits(q)  # raises with the joint's name (or a shape error)
+    if q.shape[0] != lower.shape[0] or not np.all((q >= lower - 1e-9) & (q <= upper + 1e-9)):
+        task_kin.kin.check_limits(q)  # raises with the joint's name (NaN too), or a shape error
     q = np.minimum(np.maximum(q, lower), upper)
     p_t = np.asarray(target.p_target, dtype=np.float64)
     x_t = np.asarray(target.x_target, dtype=np.float64)

@@ -26,6 +26,7 @@ except ImportError:  # pragma: no cover - NumPy < 2
 from kinlearn.control._numba import lapack_dgesdd, njit
 from kinlearn.control.profile import VelocityProfile, desired_velocity
 from kinlearn.control.secondary import JointCenter, NoSecondary, SecondaryConstraint
+from kinlearn.control.shapes import check_step
 from kinlearn.errors import ConfigError
 from kinlearn.learning.types import FloatArray
 
@@ -341,6 +342,7 @@ class SvdController:
             dq [rad/s], shape (n,), always finite.
 
         """
+        check_step(J, dx_des, q)
         J = np.ascontiguousarray(J, dtype=np.float64)     # no copy if it already is
         dx_des = np.ascontiguousarray(dx_des, dtype=np.float64)
         out = np.empty(J.shape[1])
