@@ -168,3 +168,23 @@ def test_an_overflowing_sample_or_a_non_finite_state_leaves_the_linear_model_unc
     for k, v in learner.get_state().items():
         np.testing.assert_array_equal(v, before[k])
     assert np.isfinite(learner.jacobian(np.zeros(3))).all()
+
+
+def test_non_finite_params_and_a_non_dict_params_field_are_refused():
+    with pytest.raises(ConfigError, match="parameter 'delta' = inf is not finite"):
+        create("linear", SPEC, delta=float("inf"))
+    with pytest.raises(ConfigError, match="parameter 'delta' = nan is not finite"):
+        create("linear", SPEC, delta=float("nan"))
+    from kinlearn.scenario import load_scenario
+
+    with pytest.raises(ConfigError, match=r"learner.params = \[1\] has the wrong type"):
+        load_scenario("arm7-cartesian-linear", {"learner.params": [1]})
+
+
+def test_a_non_finite_jacobian_from_a_plugin_is_a_plugin_error():
+    from kinlearn.errors import PluginError
+
+    learner = create("linear", SPEC)
+    learner.impl.beta[0, 0] = np.nan
+    with pytest.raises(PluginError, match="learner 'linear': jacobian.q. returned non-finite"):
+        learner.jacobian(np.zeros(3))

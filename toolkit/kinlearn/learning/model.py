@@ -62,7 +62,12 @@ class Learner:
                 self.impl.learn(s)
 
     def jacobian(self, q: FloatArray) -> FloatArray:
-        """Predicted Jacobian at q, shape (n_task, n_joints)."""
+        """Predicted Jacobian at q, shape (n_task, n_joints).
+
+        Raises:
+            ValueError: q of another size than the spec's joints.
+            PluginError: the plugin returned another shape or a non-finite entry.
+        """
         q = np.asarray(q, dtype=np.float64).reshape(-1)
         if q.shape[0] != self.spec.n_joints:
             raise ValueError(f"q has {q.shape[0]} entries, expected {self.spec.n_joints}")
@@ -74,6 +79,11 @@ class Learner:
             raise PluginError(f"learner {self.name!r}: jacobian(q) returned shape "
                               f"{getattr(J, 'shape', type(J).__name__)}, expected {shape} "
                               "(n_task, n_joints)")
+        if not np.isfinite(J).all():
+            from kinlearn.errors import PluginError
+
+            raise PluginError(f"learner {self.name!r}: jacobian(q) returned non-finite entries "
+                              f"at q = {np.array2string(q, precision=4)}")
         return J
 
     @property

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import math
 import types
 import typing
 from typing import Any
@@ -53,9 +54,30 @@ def _matches(value: Any, tp: Any) -> tuple[bool, Any]:
                 return False, value
             out.append(c)
         return True, origin(out)
+    if origin is dict:
+        if not isinstance(value, dict):
+            return False, value
+        kt, vt = (typing.get_args(tp) + (Any, Any))[:2]
+        out_d = {}
+        for k, v in value.items():
+            ok_k, ck = _matches(k, kt)
+            ok_v, cv = _matches(v, vt)
+            if not (ok_k and ok_v):
+                return False, value
+            out_d[ck] = cv
+        return True, out_d
     if isinstance(tp, type):
         return isinstance(value, tp), value
     return True, value
+
+
+def _finite(value: Any) -> bool:
+    """False for a float (or one inside a tuple or list) that is inf or NaN."""
+    if isinstance(value, float):
+        return math.isfinite(value)
+    if isinstance(value, (tuple, list)):
+        return all(_finite(v) for v in value)
+    return True
 
 
 def build_params(params_type: type, values: dict[str, Any], *, owner: str) -> Any:
@@ -94,6 +116,9 @@ def build_params(params_type: type, values: dict[str, Any], *, owner: str) -> An
                 f"{owner}: parameter {key!r} = {value!r} {what}",
                 field=key, value=value, expected=tname,
             )
+        if not _finite(coerced):
+            raise ConfigError(f"{owner}: parameter {key!r} = {value!r} is not finite",
+                              field=key, value=value, expected="a finite number")
         clean[key] = coerced
     try:
         return params_type(**clean)
