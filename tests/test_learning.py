@@ -188,3 +188,39 @@ def test_a_non_finite_jacobian_from_a_plugin_is_a_plugin_error():
     learner.impl.beta[0, 0] = np.nan
     with pytest.raises(PluginError, match="learner 'linear': jacobian.q. returned non-finite"):
         learner.jacobian(np.zeros(3))
+
+
+def _with_header(src, dst, **changes):
+    import json
+
+    from kinlearn.learning.persistence import HEADER_KEY
+
+    with np.load(src) as npz:
+        arrays = {k: npz[k] for k in npz.files}
+    header = {**json.loads(arrays[HEADER_KEY].tobytes().decode()), **changes}
+    arrays[HEADER_KEY] = np.frombuffer(json.dumps(header).encode(), dtype=np.uint8)
+    np.savez(dst, **arrays)
+    return dst
+
+
+@pytest.mark.parametrize("changes, message", [
+    ({"params": [1, 2]}, "header field 'params' is \\[1, 2\\], expected a mapping"),
+    ({"plugin": 5}, "header field 'plugin' is 5, expected a plugin name"),
+    ({"extra": "str"}, "header field 'extra' is 'str', expected a mapping"),
+    ({"params": {"bogus": 1}}, "its header's params do not fit plugin 'linear'.*unknown parameter"),
+])
+def test_a_model_header_of_the_wrong_form_is_a_model_file_error_naming_the_file(
+        tmp_path, changes, message):
+    path = tmp_path / "m.npz"
+    save(_trained(), path)
+    bad = _with_header(path, tmp_path / "bad.npz", **changes)
+    with pytest.raises(ModelFileError, match="bad.npz: " + message):
+        load(bad)
+
+
+def test_a_model_of_an_uninstalled_plugin_names_the_file(tmp_path):
+    path = tmp_path / "m.npz"
+    save(_trained(), path)
+    bad = _with_header(path, tmp_path / "other.npz", plugin="nosuchplugin")
+    with pytest.raises(UnknownNameError, match="other.npz: .*nosuchplugin"):
+        load(bad)

@@ -102,3 +102,17 @@ def test_an_interrupt_of_the_worker_pool_keeps_the_runs_it_finished(tmp_path, mo
     summary = json.loads((out / "summary.json").read_text())
     assert [r["seed"] for r in summary["runs"]] == [0]
     assert (out / "figures" / "final_boxplots.png").is_file()
+
+
+def test_corrupt_files_in_a_results_folder_are_clear_errors_or_rerun(tmp_path, capsys):
+    out = tmp_path / "res"
+    assert main(["run", "arm7-cartesian-linear", "--runs", "2", "--out", str(out), *FAST]) == 0
+    (out / "runs" / "001" / "result.json").write_text("[]")  # not a run's record: run again
+    assert main(["run", "arm7-cartesian-linear", "--runs", "2", "--out", str(out), *FAST]) == 0
+    assert "1 completed run(s) kept, 1 to run" in capsys.readouterr().err
+    (out / "summary.json").write_text("{not json")
+    assert main(["report", str(out)]) == 2
+    assert "a corrupt results file" in capsys.readouterr().err
+    (out / "scenario.yaml").write_bytes(b"\xff\xfe garbage")
+    assert main(["run", "arm7-cartesian-linear", "--runs", "2", "--out", str(out), *FAST]) == 2
+    assert "not a text file in UTF-8" in capsys.readouterr().err

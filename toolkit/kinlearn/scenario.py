@@ -313,6 +313,11 @@ def read_yaml(path: Path) -> dict[str, Any]:
         data = yaml.load(path.read_text(encoding="utf-8"), Loader=_UniqueKeyLoader) or {}
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path}: not valid YAML: {exc}", source=str(path)) from exc
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{path}: not a text file in UTF-8 ({exc.reason} at byte "
+                          f"{exc.start})", source=str(path), expected="a UTF-8 YAML file") from exc
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot be read ({exc.strerror})", source=str(path)) from exc
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: a scenario must be a mapping at the top level",
                           source=str(path), value=data, expected="a mapping")

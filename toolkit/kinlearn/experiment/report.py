@@ -108,7 +108,12 @@ def report_command(args: argparse.Namespace) -> int:
     if not (out / "summary.json").is_file():
         raise ConfigError(f"{out}: not a results folder (no summary.json)", source=str(out),
                           field="results", value=str(out), expected="a `kinlearn run` folder")
-    make_figures(out)
-    path = write_report(out)
+    try:
+        make_figures(out)
+        path = write_report(out)
+    except (ValueError, KeyError, TypeError, IndexError, OSError) as exc:  # JSON, CSV, unicode
+        raise ConfigError(f"{out}: a corrupt results file, summary.json or a runs/*/curve.csv "
+                          f"({type(exc).__name__}: {exc})", source=str(out), field="results",
+                          value=str(out), expected="a `kinlearn run` folder") from exc
     print(path)
     return 0

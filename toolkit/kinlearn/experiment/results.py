@@ -45,13 +45,19 @@ def write_json(path: Path, data: Any) -> None:
 
 
 def completed_runs(out: Path) -> dict[int, dict[str, Any]]:
-    """Runs whose result.json exists (written last, so the run is complete)."""
+    """Runs whose result.json exists (written last, so the run is complete) and holds a run.
+
+    A result.json that is not a run's record (unreadable, or without its seed and final
+    metrics) does not count: that run is run again.
+    """
     done = {}
     for res in sorted((out / "runs").glob("*/result.json")):
         try:
-            done[int(res.parent.name)] = json.loads(res.read_text())
+            index, data = int(res.parent.name), json.loads(res.read_text())
         except (ValueError, OSError):
             continue
+        if isinstance(data, dict) and "seed" in data and isinstance(data.get("final"), dict):
+            done[index] = data
     return done
 
 

@@ -179,9 +179,9 @@ def _differences(path: Path, sc: Scenario) -> list[tuple[str, Any, Any]]:
     the Drake diagram give the same numbers). The old file is read through the schema, so a
     field added to kinlearn since (with its default) does not either.
     """
-    import yaml
+    from kinlearn.scenario import read_yaml
 
-    old = resolved(scenario_from_dict(yaml.safe_load(path.read_text()), source=str(path)))
+    old = resolved(scenario_from_dict(read_yaml(path), source=str(path)))
     new = resolved(sc)
     for key in ("runs", "engine"):
         old.pop(key, None)

@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from kinlearn.errors import ModelFileError
+from kinlearn.errors import ConfigError, ModelFileError, UnknownNameError
 from kinlearn.learning.model import Learner
 from kinlearn.learning.params import params_to_dict
 from kinlearn.learning.types import LearnerSpec
@@ -115,6 +115,11 @@ def _read(path: str | os.PathLike[str]) -> tuple[dict[str, Any], dict[str, np.nd
     for key in ("plugin", "params", "spec"):
         if key not in header:
             raise ModelFileError(f"{path}: header lacks the field {key!r}")
+    for key, kind, what in (("plugin", str, "a plugin name"), ("params", dict, "a mapping"),
+                            ("spec", dict, "a mapping"), ("extra", dict, "a mapping")):
+        if key in header and not isinstance(header[key], kind):
+            raise ModelFileError(f"{path}: header field {key!r} is {header[key]!r}, expected "
+                                 f"{what}")
     return header, arrays
 
 
@@ -132,7 +137,13 @@ def load(path: str | os.PathLike[str]) -> Learner:
         spec = LearnerSpec(**header["spec"])
     except (TypeError, ValueError) as exc:
         raise ModelFileError(f"{path}: bad field 'spec' in header: {exc}") from exc
-    learner = create(header["plugin"], spec, **header["params"])
+    try:
+        learner = create(header["plugin"], spec, **header["params"])
+    except UnknownNameError as exc:
+        raise UnknownNameError(f"{path}: {exc}") from exc
+    except ConfigError as exc:
+        raise ModelFileError(f"{path}: its header's params do not fit plugin "
+                             f"{header['plugin']!r}: {exc}") from exc
     try:
         learner.set_state(arrays)
     except (KeyError, ValueError, IndexError) as exc:
