@@ -154,3 +154,18 @@ def test_retest_shows_progress_on_stderr_and_the_same_numbers(linear_results, ca
     err = capsys.readouterr().err
     assert f"retest {linear_results.name}" in err and "4/4" in err
     assert shown["rows"] == quiet["rows"]
+
+
+def test_init_from_a_model_of_another_robots_joint_limits_is_refused(tmp_path):
+    from kinlearn.learning import create, save
+    from kinlearn.robots import load_robot
+
+    panda = load_robot("panda")  # 7 joints, 3 task dimensions, like arm7, other limits
+    model = tmp_path / "panda.npz"
+    save(create("linear", panda.spec(n_task=3, seed=0)), model)  # no header extra: no robot
+    sc = load_scenario("arm7-cartesian-linear", {"learner.init_from": str(model),
+                                                 "learner.params": {}, "protocol.train_steps": 0,
+                                                 "protocol.test_tasks": 4})
+    with pytest.raises(ConfigError, match="panda.npz: a model learned for the joint limits .*"
+                                          "the scenario's robot 'arm7' has"):
+        run_direct(sc, 0)

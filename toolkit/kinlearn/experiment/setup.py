@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from kinlearn.control import make_controller
 from kinlearn.errors import ConfigError
 from kinlearn.experiment.samples import SampleBuilder
@@ -94,6 +96,15 @@ def _saved_learner(sc: Scenario, robot: Robot, n_task: int) -> Learner:
                           f"{robot.n_joints} and {n_task}", source=str(path), field="spec",
                           value=(learner.spec.n_joints, learner.spec.n_task),
                           expected=str((robot.n_joints, n_task)))
+    if not (np.allclose(learner.spec.lower, robot.lower, rtol=0, atol=1e-9)
+            and np.allclose(learner.spec.upper, robot.upper, rtol=0, atol=1e-9)):
+        def box(lo: np.ndarray, hi: np.ndarray) -> str:
+            return f"{np.round(lo, 4).tolist()} .. {np.round(hi, 4).tolist()} [rad]"
+
+        raise ConfigError(f"{path}: a model learned for the joint limits "
+                          f"{box(learner.spec.lower, learner.spec.upper)}; the scenario's robot "
+                          f"{robot.name!r} has {box(robot.lower, robot.upper)}", source=str(path),
+                          field="spec.joint_limits", expected=f"the limits of {robot.name!r}")
     return learner
 
 
