@@ -224,3 +224,31 @@ def test_a_model_of_an_uninstalled_plugin_names_the_file(tmp_path):
     bad = _with_header(path, tmp_path / "other.npz", plugin="nosuchplugin")
     with pytest.raises(UnknownNameError, match="other.npz: .*nosuchplugin"):
         load(bad)
+
+
+def test_a_plugin_failing_inside_a_call_is_a_plugin_error_with_its_name():
+    from kinlearn.errors import PluginError
+
+    learner = create("linear", SPEC)
+
+    class Broken:
+        n_rfs = float("nan")
+
+        def learn(self, sample):
+            raise ZeroDivisionError("division by zero")
+
+        def jacobian(self, q):
+            raise IndexError("index 9 is out of bounds")
+
+    learner.impl = Broken()
+    s = Sample(np.zeros(3), np.ones(3), np.zeros(2), np.ones(2))
+    with pytest.raises(PluginError, match=r"learner 'linear' .*learn\(\) raised ZeroDivisionError"):
+        learner.learn(s)
+    with pytest.raises(PluginError, match=r"jacobian\(q\) raised IndexError: index 9"):
+        learner.jacobian(np.zeros(3))
+    with pytest.raises(PluginError, match="n_rfs"):
+        learner.n_rfs
+    learner.impl = type("Rejects", (), {"learn": lambda self, s: (_ for _ in ()).throw(
+        ValueError("sample rejected"))})()
+    with pytest.raises(ValueError, match="sample rejected"):  # a plugin's rejection passes as is
+        learner.learn(s)

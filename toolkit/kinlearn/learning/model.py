@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from kinlearn.errors import KinlearnError
 from kinlearn.learning.types import FloatArray, JacobianLearner, LearnerSpec, Sample
 
 
@@ -46,20 +47,41 @@ class Learner:
             raise ValueError(f"non-finite sample rejected by learner {self.name!r}: {sample}")
 
     def learn(self, sample: Sample) -> None:
-        """Validate, then update the model with one sample."""
+        """Validate, then update the model with one sample.
+
+        Raises:
+            ValueError: the sample is rejected (by the check or by the plugin).
+            PluginError: the plugin failed otherwise (its name and the error in the message).
+        """
         self.check(sample)
-        self.impl.learn(sample)
+        try:
+            self.impl.learn(sample)
+        except (KinlearnError, ValueError):
+            raise
+        except Exception as exc:  # noqa: BLE001 - a plugin's bug, reported with its name
+            raise self._failed("learn()", exc) from exc
+
+    def _failed(self, call: str, exc: Exception) -> Exception:
+        from kinlearn.errors import PluginError
+
+        return PluginError(f"learner {self.name!r} (version {self.version}): {call} raised "
+                           f"{type(exc).__name__}: {exc}")
 
     def learn_many(self, samples: Sequence[Sample]) -> None:
         """Validate all samples first, then learn them in order (batched if supported)."""
         for s in samples:
             self.check(s)
         batch = getattr(self.impl, "learn_many", None)
-        if batch is not None:
-            batch(samples)
-        else:
-            for s in samples:
-                self.impl.learn(s)
+        try:
+            if batch is not None:
+                batch(samples)
+            else:
+                for s in samples:
+                    self.impl.learn(s)
+        except (KinlearnError, ValueError):
+            raise
+        except Exception as exc:  # noqa: BLE001 - a plugin's bug, reported with its name
+            raise self._failed("learn_many()" if batch is not None else "learn()", exc) from exc
 
     def jacobian(self, q: FloatArray) -> FloatArray:
         """Predicted Jacobian at q, shape (n_task, n_joints).
@@ -71,7 +93,12 @@ class Learner:
         q = np.asarray(q, dtype=np.float64).reshape(-1)
         if q.shape[0] != self.spec.n_joints:
             raise ValueError(f"q has {q.shape[0]} entries, expected {self.spec.n_joints}")
-        J = self.impl.jacobian(q)
+        try:
+            J = self.impl.jacobian(q)
+        except (KinlearnError, ValueError):
+            raise
+        except Exception as exc:  # noqa: BLE001 - a plugin's bug, reported with its name
+            raise self._failed("jacobian(q)", exc) from exc
         shape = (self.spec.n_task, self.spec.n_joints)
         if getattr(J, "shape", None) != shape:
             from kinlearn.errors import PluginError
@@ -88,8 +115,22 @@ class Learner:
 
     @property
     def n_rfs(self) -> int:
-        """Receptive fields in use."""
-        return int(self.impl.n_rfs)
+        """Receptive fields in use.
+
+        Raises:
+            PluginError: the plugin's count is not a non-negative whole number.
+        """
+        raw = self.impl.n_rfs
+        try:
+            count = int(raw)
+        except (TypeError, ValueError, OverflowError) as exc:
+            raise self._failed("n_rfs", exc) from exc
+        if count < 0 or count != raw:
+            from kinlearn.errors import PluginError
+
+            raise PluginError(f"learner {self.name!r} (version {self.version}): n_rfs is "
+                              f"{raw!r}, expected a non-negative whole number")
+        return count
 
     def get_state(self) -> dict[str, FloatArray]:
         """The learned state as a dict of arrays."""

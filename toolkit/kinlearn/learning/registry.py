@@ -10,7 +10,7 @@ from importlib import metadata
 from types import MappingProxyType
 from typing import Any
 
-from kinlearn.errors import PluginLoadError, UnknownNameError
+from kinlearn.errors import KinlearnError, PluginError, PluginLoadError, UnknownNameError
 from kinlearn.learning.model import Learner
 from kinlearn.learning.params import build_params
 from kinlearn.learning.plugin import LearnerPlugin
@@ -97,7 +97,13 @@ def create(name: str, spec: LearnerSpec, /, **params: Any) -> Learner:
     """
     info = discover().get(name)
     p = build_params(info.plugin.params, params, owner=f"learner {name!r}")
-    impl = info.plugin.create(spec, p)
+    try:
+        impl = info.plugin.create(spec, p)
+    except (KinlearnError, ValueError):
+        raise
+    except Exception as exc:  # noqa: BLE001 - a plugin's bug, reported with its name
+        raise PluginError(f"learner {name!r} ({info.distribution} {info.version}): create() "
+                          f"raised {type(exc).__name__}: {exc}") from exc
     return Learner(impl=impl, name=name, version=info.version, spec=spec, params=p,
                    local=info.plugin.local)
 
