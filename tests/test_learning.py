@@ -252,3 +252,21 @@ def test_a_plugin_failing_inside_a_call_is_a_plugin_error_with_its_name():
         ValueError("sample rejected"))})()
     with pytest.raises(ValueError, match="sample rejected"):  # a plugin's rejection passes as is
         learner.learn(s)
+
+
+def test_atomic_files_get_the_umask_permissions_and_leave_no_temporary(tmp_path):
+    import os
+    import stat
+
+    from kinlearn.learning.persistence import atomic_write_bytes
+
+    old = os.umask(0o022)
+    try:
+        atomic_write_bytes(tmp_path / "a.json", b"{}")
+        os.umask(0o077)
+        atomic_write_bytes(tmp_path / "b.json", b"{}")
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE((tmp_path / "a.json").stat().st_mode) == 0o644
+    assert stat.S_IMODE((tmp_path / "b.json").stat().st_mode) == 0o600
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.json", "b.json"]
