@@ -171,3 +171,10 @@ def test_a_choice_parameter_lists_its_choices(tmp_path, capsys):
                  "--out", str(tmp_path)]) == 2
     assert "parameter 'model' = 'cubic' is not one of 'constant', 'linear'" in \
         capsys.readouterr().err
+
+
+def test_bench_warmup_and_seed_must_not_be_negative(capsys):
+    assert main(["bench", "learner", "linear", "--warmup", "-5"]) == 2
+    assert "--warmup must be an integer >= 0, got -5" in capsys.readouterr().err
+    assert main(["bench", "learner", "linear", "--seed", "-1"]) == 2
+    assert "--seed must be an integer >= 0, got -1" in capsys.readouterr().err

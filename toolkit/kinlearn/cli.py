@@ -45,7 +45,8 @@ _seed = _int_at_least(0)
 # Options of the benchmarks that count something: each must be >= 1 (checked after parsing,
 # so that every benchmark module keeps declaring its own options).
 _BENCH_COUNTS = ("repeats", "runs", "iterations", "ticks", "samples", "train_steps", "renders",
-                 "test_points", "eval_every", "n", "workers")
+                 "test_points", "eval_every", "n", "workers", "grid")
+_BENCH_NON_NEGATIVE = ("warmup", "seed", "check", "solves", "tasks", "rendered_ticks")
 
 
 def _cmd_learners(args: argparse.Namespace) -> int:
@@ -159,6 +160,11 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         if isinstance(value, int) and not isinstance(value, bool) and value < 1:
             raise KinlearnError(f"kinlearn bench {args.bench}: --{name.replace('_', '-')} must "
                                 f"be a positive integer, got {value}")
+    for name in _BENCH_NON_NEGATIVE:
+        value = getattr(args, name, None)
+        if isinstance(value, int) and not isinstance(value, bool) and value < 0:
+            raise KinlearnError(f"kinlearn bench {args.bench}: --{name.replace('_', '-')} must "
+                                f"be an integer >= 0, got {value}")
     result = args.bench_module.run(args)
     write_json(result, args.json)
     return 0
