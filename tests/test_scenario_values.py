@@ -312,3 +312,11 @@ def test_a_number_yaml_reads_as_text_gets_a_hint(tmp_path):
     f.write_text("protocol: {train_steps: 1e3}\n")
     with pytest.raises(ConfigError, match=r"protocol.train_steps = '1e3'.*write the digits, 1000"):
         load_scenario(str(f))
+
+
+def test_the_analytic_source_takes_no_params(tmp_path):
+    from kinlearn.errors import ConfigError
+    from kinlearn.scenario import load_scenario
+
+    with pytest.raises(ConfigError, match="'analytic' .* takes no parameters"):
+        load_scenario("arm7-cartesian-analytic", {"learner.params.sigma": 0.3})

@@ -508,6 +508,10 @@ def _check_learner(sc: Scenario, source: str) -> None:
         raise ConfigError(f"{source}: learner.init_from = {ln.init_from!r} needs a learner "
                           "plugin as learner.name (the model's), got 'analytic'", source=source,
                           field="learner.name", value=ln.name, expected="the model's plugin")
+    if ln.name == "analytic" and ln.params:
+        raise ConfigError(f"{source}: learner.name 'analytic' (Pinocchio's Jacobian) takes no "
+                          f"parameters, got learner.params = {ln.params!r}", source=source,
+                          field="learner.params", value=ln.params, expected="{}")
     if ln.init_from:
         if ln.params:
             raise ConfigError(f"{source}: learner.init_from = {ln.init_from!r} restores the "
