@@ -48,3 +48,20 @@ def test_bad_arguments_are_clear_errors(folders, tmp_path):
         compare([lin, ana], ["a", "a"])
     with pytest.raises(ConfigError, match="not a results folder"):
         compare([lin, tmp_path])
+
+
+@pytest.mark.parametrize("text", ["[]", '{"runs": 3}', '{"runs": [{"seed": 0}]}', "{no json"])
+def test_a_malformed_summary_is_a_clear_error_in_compare_and_retest(folders, tmp_path, text):
+    import shutil
+
+    from kinlearn.experiment.retest import retest
+
+    lin, _ = folders
+    bad = tmp_path / "bad"
+    shutil.copytree(lin, bad)
+    (bad / "summary.json").write_text(text)
+    with pytest.raises(ConfigError, match="summary"):
+        compare([lin, bad])
+    if text != '{"runs": [{"seed": 0}]}':  # retest needs only the summary's run indices
+        with pytest.raises(ConfigError, match="summary"):
+            retest(bad, [424242])

@@ -160,7 +160,8 @@ def test_an_overflowing_sample_or_a_non_finite_state_leaves_the_linear_model_unc
     learner.learn(Sample(np.zeros(3), np.array([0.3, -0.2, 0.1]), np.zeros(2), np.array([0.1, 0.2])))
     before = learner.get_state()
     huge = Sample(np.zeros(3), np.array([1e200, 1.0, 0.0]), np.zeros(2), np.array([1e200, 0.0]))
-    with pytest.raises(ValueError, match="overflows the RLS update; rejected"):
+    with pytest.raises(ValueError, match="overflows the RLS update; rejected"), \
+            np.errstate(over="ignore", invalid="ignore"):
         learner.learn(huge)
     bad = dict(before, P=np.full_like(before["P"], np.nan))
     with pytest.raises(ValueError, match="non-finite"):
@@ -181,13 +182,17 @@ def test_non_finite_params_and_a_non_dict_params_field_are_refused():
         load_scenario("arm7-cartesian-linear", {"learner.params": [1]})
 
 
-def test_a_non_finite_jacobian_from_a_plugin_is_a_plugin_error():
-    from kinlearn.errors import PluginError
+def test_a_non_finite_jacobian_moves_nothing_and_counts_as_90_degrees_in_a_run():
+    """A plugin's NaN Jacobian: the controller answers dq = 0 (counted), the metric 90 deg."""
+    from kinlearn.control import make_controller
+    from kinlearn.jacobian_metrics import direction_error_deg
+    from kinlearn.robots import load_robot
 
-    learner = create("linear", SPEC)
-    learner.impl.beta[0, 0] = np.nan
-    with pytest.raises(PluginError, match="learner 'linear': jacobian.q. returned non-finite"):
-        learner.jacobian(np.zeros(3))
+    J = np.full((3, 7), np.nan)
+    assert direction_error_deg(J, np.ones((3, 7))) == 90.0
+    ctrl = make_controller("svd", load_robot("arm7"))
+    dq = ctrl.step(J, np.ones(3), load_robot("arm7").default, 0.05)
+    assert np.array_equal(dq, np.zeros(7)) and ctrl.stats["nonfinite"] == 1
 
 
 def _with_header(src, dst, **changes):
@@ -237,6 +242,9 @@ def test_a_plugin_failing_inside_a_call_is_a_plugin_error_with_its_name():
         def learn(self, sample):
             raise ZeroDivisionError("division by zero")
 
+        def learn_many(self, samples):
+            raise KeyError("batch")
+
         def jacobian(self, q):
             raise IndexError("index 9 is out of bounds")
 
@@ -244,14 +252,17 @@ def test_a_plugin_failing_inside_a_call_is_a_plugin_error_with_its_name():
     s = Sample(np.zeros(3), np.ones(3), np.zeros(2), np.ones(2))
     with pytest.raises(PluginError, match=r"learner 'linear' .*learn\(\) raised ZeroDivisionError"):
         learner.learn(s)
+    with pytest.raises(PluginError, match=r"learn_many\(\) raised KeyError"):
+        learner.learn_many([s])
     with pytest.raises(PluginError, match=r"jacobian\(q\) raised IndexError: index 9"):
         learner.jacobian(np.zeros(3))
     with pytest.raises(PluginError, match="n_rfs"):
         learner.n_rfs
     learner.impl = type("Rejects", (), {"learn": lambda self, s: (_ for _ in ()).throw(
         ValueError("sample rejected"))})()
-    with pytest.raises(ValueError, match="sample rejected"):  # a plugin's rejection passes as is
+    with pytest.raises(ValueError, match="sample rejected") as info:  # passed on as it is
         learner.learn(s)
+    assert type(info.value) is ValueError
 
 
 def test_atomic_files_get_the_umask_permissions_and_leave_no_temporary(tmp_path):

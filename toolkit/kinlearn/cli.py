@@ -45,8 +45,8 @@ _seed = _int_at_least(0)
 # Options of the benchmarks that count something: each must be >= 1 (checked after parsing,
 # so that every benchmark module keeps declaring its own options).
 _BENCH_COUNTS = ("repeats", "runs", "iterations", "ticks", "samples", "train_steps", "renders",
-                 "test_points", "eval_every", "n", "workers", "grid")
-_BENCH_NON_NEGATIVE = ("warmup", "seed", "check", "solves", "tasks", "rendered_ticks")
+                 "test_points", "eval_every", "n", "workers", "grid", "solves", "tasks")
+_BENCH_NON_NEGATIVE = ("warmup", "seed", "check", "rendered_ticks")
 
 
 def _cmd_learners(args: argparse.Namespace) -> int:

@@ -71,6 +71,8 @@ def direction_error_deg(J_hat: FloatArray, J: FloatArray) -> float:
     J = np.asarray(J, dtype=np.float64)
     if J_hat.shape != J.shape or J.ndim != 2:
         raise ValueError(f"J_hat {J_hat.shape} and J {J.shape} must be equal 2-D shapes")
+    if not np.isfinite(J_hat).all():  # the controllers move nothing on it (dq = 0): 90 deg
+        return 90.0
     return float(_mean_angle(J_hat, J, task_directions(J.shape[0])))
 
 

@@ -168,7 +168,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     pin_one_core()
     if not hasattr(args, "rendered_ticks"):  # via `kinlearn bench diagram --scenario icub-...`
         args = argparse.Namespace(scenario=args.scenario,
-                                  repeats=getattr(args, "repeats", None))
+                                  repeats=getattr(args, "repeats", None),
+                                  quiet=getattr(args, "quiet", False))
     name = _opt(args, "scenario", "icub-visual-servoing-analytic")
     modes = [m for m in str(_opt(args, "modes", ",".join(MODES))).split(",") if m]
     ticks = int(_opt(args, "ticks", 200))

@@ -179,12 +179,12 @@ class QpController:
             dq [rad/s], shape (n,), finite, with q + dq dt inside the limits.
 
         """
-        check_step(J, dx_des, q, self.n)
-        st = self.stats
-        st["steps"] += 1
         J = np.ascontiguousarray(J, dtype=np.float64)     # no copy if it already is
         dx_des = np.ascontiguousarray(dx_des, dtype=np.float64)
         q = np.ascontiguousarray(q, dtype=np.float64)
+        check_step(J, dx_des, q, self.n)
+        st = self.stats
+        st["steps"] += 1
         dq0 = np.ascontiguousarray(self.secondary.dq0(q), dtype=np.float64)
         H, g, lb, ub = self._H, self._g, self._lb, self._ub
         if not _qp_terms(J, dx_des, dq0, q, self.lower, self.upper, self.margin, self.dq_max,

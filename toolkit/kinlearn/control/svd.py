@@ -342,9 +342,9 @@ class SvdController:
             dq [rad/s], shape (n,), always finite.
 
         """
-        check_step(J, dx_des, q)
         J = np.ascontiguousarray(J, dtype=np.float64)     # no copy if it already is
         dx_des = np.ascontiguousarray(dx_des, dtype=np.float64)
+        check_step(J, dx_des, q)
         out = np.empty(J.shape[1])
         sec = self.secondary
         try:

@@ -32,6 +32,9 @@ def _summary(folder: Path) -> dict[str, Any]:
     try:
         summary = json.loads(path.read_text())
         runs = summary["runs"]
+        summarized_runs(summary)  # checks the form
+        if not all("seed" in r and isinstance(r.get("final"), dict) for r in runs):
+            raise ValueError("a run without its seed or final metrics")
     except (ValueError, KeyError, TypeError) as exc:
         raise ConfigError(f"{path}: unreadable summary ({exc})", source=str(path),
                           field="summary.json") from exc

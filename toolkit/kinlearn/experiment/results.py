@@ -62,8 +62,15 @@ def completed_runs(out: Path) -> dict[int, dict[str, Any]]:
 
 
 def summarized_runs(summary: dict[str, Any]) -> list[int] | None:
-    """Run indices a summary covers (None for a summary written before it recorded them)."""
-    runs = summary.get("runs", [])
+    """Run indices a summary covers (None for a summary written before it recorded them).
+
+    Raises:
+        ValueError: ``summary`` is not of summary.json's form (a mapping whose ``runs`` is a
+            list of mappings).
+    """
+    runs = summary.get("runs", []) if isinstance(summary, dict) else None
+    if not isinstance(runs, list) or not all(isinstance(r, dict) for r in runs):
+        raise ValueError("not a summary.json: expected a mapping with a list of runs")
     if not all("index" in r for r in runs):
         return None
     return [int(r["index"]) for r in runs]

@@ -31,10 +31,11 @@ from kinlearn.resources import robots_dir
 from kinlearn.robots import Robot, from_urdf, load_robot
 
 CATALOG_ROBOT = "icub-left-arm-neck"
-#: name of :func:`servo_robot`; a saved iCub model's header names it, and ``kinlearn validate``
-#: rebuilds the chain from it.
-SERVO_ROBOT = "icub-visual-servoing"
 """The catalog robot whose six joints the servoing scene drives."""
+
+SERVO_ROBOT = "icub-visual-servoing"
+"""Name of :func:`servo_robot`; a saved iCub model's header names it, and ``kinlearn validate``
+rebuilds the chain from it."""
 
 BALL_FRAME = "ball"
 """Name of the ball link (its origin is the ball centre)."""

@@ -56,17 +56,17 @@ class LinearJacobian:
         """One RLS step on (dq, dx)."""
         if np.linalg.norm(sample.dq) < self.params.min_excitation:
             return
-        beta, P = self.beta.copy(), self.P.copy()
-        with np.errstate(over="ignore", invalid="ignore"):  # checked below
-            rls_update(beta, P, sample.dq, sample.dx, forgetting=self.params.forgetting,
-                       trace_max=self.trace_max)
+        beta0, P0 = self.beta.copy(), self.P.copy()
+        rls_update(self.beta, self.P, sample.dq, sample.dx, forgetting=self.params.forgetting,
+                   trace_max=self.trace_max)
         if self.params.eig_max > 0 and self.params.forgetting < 1.0:
-            bound_eigenvalues(P, self.params.eig_max)
-        if not (np.isfinite(beta).all() and np.isfinite(P).all()):
+            bound_eigenvalues(self.P, self.params.eig_max)
+        total = float(self.beta.sum()) + float(self.P.sum())
+        if total - total != 0.0:  # an inf or NaN anywhere (an overflow of a huge sample)
+            self.beta, self.P = beta0, P0
             raise ValueError(f"linear: the sample (|dq| {np.linalg.norm(sample.dq):.3g}, |dx| "
                              f"{np.linalg.norm(sample.dx):.3g}) overflows the RLS update; "
                              "rejected, the model is unchanged")
-        self.beta, self.P = beta, P
         self.n_samples += 1
 
     def jacobian(self, q: FloatArray) -> FloatArray:

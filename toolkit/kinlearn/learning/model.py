@@ -88,7 +88,10 @@ class Learner:
 
         Raises:
             ValueError: q of another size than the spec's joints.
-            PluginError: the plugin returned another shape or a non-finite entry.
+            PluginError: the plugin returned another shape, or failed.
+
+        A non-finite entry is passed on: the controllers answer it with dq = 0 and count it
+        (``stats["nonfinite"]``).
         """
         q = np.asarray(q, dtype=np.float64).reshape(-1)
         if q.shape[0] != self.spec.n_joints:
@@ -106,11 +109,6 @@ class Learner:
             raise PluginError(f"learner {self.name!r}: jacobian(q) returned shape "
                               f"{getattr(J, 'shape', type(J).__name__)}, expected {shape} "
                               "(n_task, n_joints)")
-        if not np.isfinite(J).all():
-            from kinlearn.errors import PluginError
-
-            raise PluginError(f"learner {self.name!r}: jacobian(q) returned non-finite entries "
-                              f"at q = {np.array2string(q, precision=4)}")
         return J
 
     @property
