@@ -128,8 +128,10 @@ def test_after_runs_1_into_a_two_run_folder_figures_and_retest_cover_the_summari
     summary = json.loads((out / "summary.json").read_text())
     assert [r["index"] for r in summary["runs"]] == [0]
     read = []
-    real_read = report.read_curve
-    monkeypatch.setattr(report, "read_curve", lambda p: read.append(p.parent.name) or real_read(p))
+    import kinlearn.experiment.results as results
+
+    real_read = results.read_curve
+    monkeypatch.setattr(results, "read_curve", lambda p: read.append(p.parent.name) or real_read(p))
     report.make_figures(out)
     assert read == ["000"]  # run 001 is on disk but not in the summary
     rows = retest(out, [424242])["rows"]

@@ -47,6 +47,7 @@ _seed = _int_at_least(0)
 _BENCH_COUNTS = ("repeats", "runs", "iterations", "ticks", "samples", "train_steps", "renders",
                  "test_points", "eval_every", "n", "workers", "grid", "solves", "tasks")
 _BENCH_NON_NEGATIVE = ("warmup", "seed", "check", "rendered_ticks")
+_BENCH_BOUNDS = ((_BENCH_COUNTS, 1, "a positive integer"), (_BENCH_NON_NEGATIVE, 0, "an integer >= 0"))
 
 
 def _cmd_learners(args: argparse.Namespace) -> int:
@@ -155,16 +156,12 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 def _cmd_bench(args: argparse.Namespace) -> int:
     from kinlearn.bench.common import write_json
 
-    for name in _BENCH_COUNTS:
-        value = getattr(args, name, None)
-        if isinstance(value, int) and not isinstance(value, bool) and value < 1:
-            raise KinlearnError(f"kinlearn bench {args.bench}: --{name.replace('_', '-')} must "
-                                f"be a positive integer, got {value}")
-    for name in _BENCH_NON_NEGATIVE:
-        value = getattr(args, name, None)
-        if isinstance(value, int) and not isinstance(value, bool) and value < 0:
-            raise KinlearnError(f"kinlearn bench {args.bench}: --{name.replace('_', '-')} must "
-                                f"be an integer >= 0, got {value}")
+    for names, minimum, what in _BENCH_BOUNDS:
+        for name in names:
+            value = getattr(args, name, None)
+            if isinstance(value, int) and not isinstance(value, bool) and value < minimum:
+                raise KinlearnError(f"kinlearn bench {args.bench}: --{name.replace('_', '-')} "
+                                    f"must be {what}, got {value}")
     result = args.bench_module.run(args)
     write_json(result, args.json)
     return 0

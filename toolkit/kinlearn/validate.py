@@ -36,11 +36,11 @@ def validate_model(path: str | Path, *, robot: str | None = None, task_space: st
         raise ConfigError(f"{path}: the header names no robot; pass --robot", source=str(path),
                           field="robot", expected="a catalog robot name")
     kind = task_space or extra.get("task_space", "cartesian")
+    from kinlearn.icub.description import SERVO_ROBOT, servo_robot
+
     if robot is None and extra.get("joints") and extra.get("ee_frame"):   # a URDF run's chain
         r = from_urdf(robot_name, joints=extra["joints"], ee_frame=extra["ee_frame"])
-    elif robot_name == "icub-visual-servoing":   # the iCub experiment's chain: the ball centre
-        from kinlearn.icub.description import servo_robot   # in the head frame (Pinocchio)
-
+    elif robot_name == SERVO_ROBOT:   # the iCub experiment's chain: the ball in the head frame
         r = servo_robot()
     else:
         r = load_robot(robot_name)

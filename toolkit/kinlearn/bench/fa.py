@@ -25,13 +25,20 @@ The benchmark is generic: it builds ``kinlearn.learning.create_regressor(learner
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from typing import Any
 
 import numpy as np
 
-from kinlearn.bench.common import machine_info, memory_info, pin_one_core, save_json, state_bytes
+from kinlearn.bench.common import (
+    add_quiet,
+    machine_info,
+    memory_info,
+    pin_one_core,
+    progress,
+    save_json,
+    state_bytes,
+)
 from kinlearn.bench.fa_pool import execute_curves
 from kinlearn.bench.fa_results import (  # noqa: F401 - reached_at: part of this module's API
     merge_results,
@@ -90,7 +97,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", type=int, default=1,
                         help="curves: run the runs in this many processes, one core each "
                              "(default 1: this process, pinned to the least busy core)")
-    parser.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    add_quiet(parser)
 
 
 # --------------------------------------------------------------------------- helpers
@@ -164,12 +171,14 @@ def run_curve(learner: str, params: dict[str, Any], fn: TestFunction, *, seed: i
             row["test_error"] = float(np.mean(np.abs(_predict(reg, X_test) - y_test)))
         rows.append(row)
         start = stop
+    return {"seed": seed, "curve": rows, "samples_per_s": iterations / train_wall,
+            "samples_per_s_cpu": iterations / max(train_cpu, 1e-12), **_model_bytes(reg)}
+
+
+def _model_bytes(reg: Any) -> dict[str, int]:
+    """``{"model_bytes": ...}`` of a regressor with ``get_state`` (else nothing)."""
     get_state = getattr(reg, "get_state", None)
-    out = {"seed": seed, "curve": rows, "samples_per_s": iterations / train_wall,
-           "samples_per_s_cpu": iterations / max(train_cpu, 1e-12)}
-    if get_state is not None:
-        out["model_bytes"] = state_bytes(get_state())
-    return out
+    return {} if get_state is None else {"model_bytes": state_bytes(get_state())}
 
 
 def figure_curves(path: str, fn_label: str, result: dict[str, Any], target: float,
@@ -237,13 +246,9 @@ def run_cross2d(learner: str, params: dict[str, Any], fn: TestFunction, *, seed:
     pred = _predict(reg, G)
     pred_wall = time.perf_counter() - t0
     mse = float(np.mean((pred - g) ** 2))
-    row = {"seed": seed, "nmse": mse / float(np.var(g)), "mse": mse, "n_rfs": int(reg.n_rfs),
-           "samples_per_s": iterations / wall, "samples_per_s_cpu": iterations / max(cpu, 1e-12),
-           "predictions_per_s": G.shape[0] / pred_wall}
-    get_state = getattr(reg, "get_state", None)
-    if get_state is not None:
-        row["model_bytes"] = state_bytes(get_state())
-    return row, (G, g, pred)
+    return ({"seed": seed, "nmse": mse / float(np.var(g)), "mse": mse, "n_rfs": int(reg.n_rfs),
+             "samples_per_s": iterations / wall, "samples_per_s_cpu": iterations / max(cpu, 1e-12),
+             "predictions_per_s": G.shape[0] / pred_wall, **_model_bytes(reg)}, (G, g, pred))
 
 
 def figure_cross2d(path: str, grid: int, G: np.ndarray, g: np.ndarray, pred: np.ndarray,
@@ -319,7 +324,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         "params": base,
         "plugin_distribution": info.distribution,
     }
-    log = (lambda *a: None) if args.quiet else (lambda *a: print(*a, file=sys.stderr, flush=True))
+    log = progress(args)
     if is_cross:
         out = {}
         for label, params in variants(base, args.compare):

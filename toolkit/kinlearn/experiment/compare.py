@@ -8,7 +8,6 @@ and its q25-q75 band (thesis Figs. 8.7-8.9 on one set of axes).
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -16,45 +15,22 @@ from typing import Any
 import numpy as np
 
 from kinlearn.errors import ConfigError
-from kinlearn.experiment.results import METRICS, read_curve, run_dir, summarized_runs
+from kinlearn.experiment.results import METRICS, read_summary, summarized_curves
 
 #: metrics where a lower value is better (for the paired counts)
 LOWER_IS_BETTER = ("ae_deg", "steps", "jac_err", "dir_err_deg")
 CURVE_METRICS = ("gr", "pe", "ae_deg", "steps", "n_rfs", "jac_err")
 
 
+STATS = ("median", "q25", "q75", "min", "max")
+
+
 def _summary(folder: Path) -> dict[str, Any]:
-    path = folder / "summary.json"
-    if not path.is_file():
-        raise ConfigError(f"{folder}: not a results folder (no summary.json)", source=str(folder),
-                          field="results", value=str(folder),
-                          expected="a folder written by `kinlearn run`")
-    try:
-        summary = json.loads(path.read_text())
-        runs = summary["runs"]
-        summarized_runs(summary)  # checks the form
-        if not all("seed" in r and isinstance(r.get("final"), dict) for r in runs):
-            raise ValueError("a run without its seed or final metrics")
-    except (ValueError, KeyError, TypeError) as exc:
-        raise ConfigError(f"{path}: unreadable summary ({exc})", source=str(path),
-                          field="summary.json") from exc
-    if not runs:
+    summary = read_summary(folder)
+    if not summary["runs"]:
+        path = folder / "summary.json"
         raise ConfigError(f"{path}: no finished run to compare", source=str(path), field="runs")
     return summary
-
-
-def _curves(folder: Path, summary: dict[str, Any]) -> list[dict[str, np.ndarray]]:
-    covered = summarized_runs(summary)
-    paths = ([run_dir(folder, i) / "curve.csv" for i in covered] if covered is not None
-             else sorted((folder / "runs").glob("*/curve.csv")))
-    curves = [read_curve(p) for p in paths if p.is_file()]
-    return [c for c in curves if len(c.get("train_step", [])) > 0]
-
-
-def _spread(values: Sequence[float]) -> dict[str, float]:
-    v = np.asarray(values, dtype=float)
-    return {"median": float(np.median(v)), "q25": float(np.percentile(v, 25)),
-            "q75": float(np.percentile(v, 75)), "min": float(v.min()), "max": float(v.max())}
 
 
 def compare(folders: Sequence[str | Path], labels: Sequence[str] | None = None
@@ -85,11 +61,10 @@ def compare(folders: Sequence[str | Path], labels: Sequence[str] | None = None
                           "label per folder", source="<command line>", field="--label",
                           value=names, expected=f"{len(paths)} distinct labels")
     summaries = {n: _summary(p) for n, p in zip(names, paths)}
-    final: dict[str, dict[str, dict[str, float]]] = {}
-    for name, s in summaries.items():
-        runs = s["runs"]
-        final[name] = {m: _spread([r["final"][m] for r in runs]) for m in METRICS
-                       if all(m in r["final"] for r in runs)}
+    # summary.json holds these statistics over its runs (for the metrics all runs have)
+    final = {name: {m: {stat: s[stat][m] for stat in STATS} for m in METRICS
+                    if all(m in s.get(stat, {}) for stat in STATS)}
+             for name, s in summaries.items()}
     ref = names[0]
     ref_by_seed = {r["seed"]: r["final"] for r in summaries[ref]["runs"]}
     paired: dict[str, dict[str, int]] = {}
@@ -136,7 +111,7 @@ def plot_compare(report: dict[str, Any], path: str | Path) -> Path:
 
     fig, axes = plt.subplots(2, 3, figsize=(13, 6.5))
     for k, (name, folder) in enumerate(zip(report["labels"], report["folders"])):
-        curves = _curves(Path(folder), _summary(Path(folder)))
+        curves = summarized_curves(Path(folder), _summary(Path(folder)))
         if not curves:
             continue
         n = min(len(c["train_step"]) for c in curves)

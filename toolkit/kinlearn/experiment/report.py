@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from kinlearn.errors import ConfigError
-from kinlearn.experiment.results import read_curve, summarized_runs
+from kinlearn.experiment.results import summarized_curves
 from kinlearn.learning.persistence import atomic_write_bytes
 
 LABELS = {"gr": "goals reached [%]", "pe": "path efficiency [%]", "ae_deg": "angular error [deg]",
@@ -54,10 +54,7 @@ def make_figures(out: Path) -> list[Path]:
     plt.close(fig)
     written.append(figs / "final_boxplots.png")
 
-    covered = summarized_runs(summary)  # the summary's runs only (--runs N can cover fewer)
-    curves = [read_curve(p) for p in sorted((out / "runs").glob("*/curve.csv"))
-              if covered is None or int(p.parent.name) in covered]
-    curves = [c for c in curves if len(c.get("train_step", [])) > 0]
+    curves = summarized_curves(out, summary)  # the summary's runs (--runs N can cover fewer)
     if curves:
         n = min(len(c["train_step"]) for c in curves)
         x = curves[0]["train_step"][:n] / 1000.0

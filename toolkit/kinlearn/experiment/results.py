@@ -76,6 +76,40 @@ def summarized_runs(summary: dict[str, Any]) -> list[int] | None:
     return [int(r["index"]) for r in runs]
 
 
+def read_summary(folder: Path) -> dict[str, Any]:
+    """A results folder's summary.json, checked to be of its form.
+
+    Raises:
+        ConfigError: no summary.json, or one that is unreadable or not of summary.json's form
+            (a mapping whose ``runs`` are mappings with a seed and final metrics).
+    """
+    from kinlearn.errors import ConfigError
+
+    path = folder / "summary.json"
+    if not path.is_file():
+        raise ConfigError(f"{folder}: not a results folder (no summary.json)", source=str(folder),
+                          field="results", value=str(folder),
+                          expected="a folder written by `kinlearn run`")
+    try:
+        summary = json.loads(path.read_text())
+        summarized_runs(summary)  # checks the form of the run list
+        if not all("seed" in r and isinstance(r.get("final"), dict) for r in summary["runs"]):
+            raise ValueError("a run without its seed or final metrics")
+    except (OSError, ValueError, KeyError) as exc:
+        raise ConfigError(f"{path}: unreadable summary ({exc})", source=str(path),
+                          field="summary.json") from exc
+    return summary
+
+
+def summarized_curves(folder: Path, summary: dict[str, Any]) -> list[dict[str, np.ndarray]]:
+    """The non-empty curve.csv of the runs ``summary`` covers (all on disk for an older one)."""
+    covered = summarized_runs(summary)
+    paths = ([run_dir(folder, i) / "curve.csv" for i in covered] if covered is not None
+             else sorted((folder / "runs").glob("*/curve.csv")))
+    curves = [read_curve(p) for p in paths if p.is_file()]
+    return [c for c in curves if len(c.get("train_step", [])) > 0]
+
+
 def summarize(scenario_name: str, results: list[dict[str, Any]]) -> dict[str, Any]:
     """summary.json: per run seed (and run index) + final metrics; median, q25, q75, min, max."""
     runs = [{"seed": r["seed"], **({"index": r["index"]} if "index" in r else {}),

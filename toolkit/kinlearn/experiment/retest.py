@@ -12,7 +12,6 @@ very same learned state.
 
 from __future__ import annotations
 
-import json
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
@@ -22,7 +21,7 @@ import numpy as np
 
 from kinlearn.errors import ConfigError
 from kinlearn.experiment.engine import run_direct
-from kinlearn.experiment.results import summarized_runs
+from kinlearn.experiment.results import read_summary, summarized_runs
 from kinlearn.metrics import METRICS
 from kinlearn.scenario import load_scenario, read_yaml
 
@@ -39,16 +38,6 @@ def saved_models(results: Path) -> list[tuple[int, Path]]:
                           "saves no model)", source=str(results), field="runs",
                           expected="a results folder of a learned scenario")
     return found
-
-
-def _summarized(folder: Path) -> list[int] | None:
-    """The run indices of the folder's summary.json (None: no summary, or an older one)."""
-    path = folder / "summary.json"
-    try:
-        return summarized_runs(json.loads(path.read_text())) if path.is_file() else None
-    except (OSError, ValueError) as exc:
-        raise ConfigError(f"{path}: unreadable summary ({exc})", source=str(path),
-                          field="summary.json") from exc
 
 
 def with_params(model: Path, params: dict[str, Any], out: Path) -> Path:
@@ -104,15 +93,15 @@ def retest(results: str | Path, test_seeds: Sequence[int], *,
         raise ConfigError(f"{folder}: no scenario.yaml; not a kinlearn results folder",
                           source=str(folder), field="scenario.yaml")
     raw = read_yaml(scenario_file)
-    if isinstance(raw, dict) and "experiment" in raw:
+    if "experiment" in raw:
         raise ConfigError(f"{scenario_file}: experiment {raw['experiment']!r}; kinlearn retest "
                           "tests the arm scenarios' saved models on other test sets, this is "
                           "not one of them", source=str(scenario_file), field="experiment",
                           value=raw["experiment"], expected="an arm scenario's results folder")
     load_scenario(str(scenario_file))   # a broken scenario.yaml is reported as such
     models = saved_models(folder)
-    if runs is None:
-        runs = _summarized(folder)
+    if runs is None and (folder / "summary.json").is_file():
+        runs = summarized_runs(read_summary(folder))  # None for an older summary
     if runs is not None:
         missing = sorted(set(runs) - {i for i, _ in models})
         if missing:

@@ -8,8 +8,13 @@ from typing import Any
 
 import numpy as np
 
-from kinlearn.errors import KinlearnError
+from kinlearn.errors import KinlearnError, PluginError
 from kinlearn.learning.types import FloatArray, JacobianLearner, LearnerSpec, Sample
+
+
+def plugin_failed(owner: str, call: str, exc: Exception) -> PluginError:
+    """The error for a plugin's own failure inside ``call``, naming it (``owner``)."""
+    return PluginError(f"{owner}: {call} raised {type(exc).__name__}: {exc}")
 
 
 @dataclass(eq=False)
@@ -61,11 +66,8 @@ class Learner:
         except Exception as exc:  # noqa: BLE001 - a plugin's bug, reported with its name
             raise self._failed("learn()", exc) from exc
 
-    def _failed(self, call: str, exc: Exception) -> Exception:
-        from kinlearn.errors import PluginError
-
-        return PluginError(f"learner {self.name!r} (version {self.version}): {call} raised "
-                           f"{type(exc).__name__}: {exc}")
+    def _failed(self, call: str, exc: Exception) -> PluginError:
+        return plugin_failed(f"learner {self.name!r} (version {self.version})", call, exc)
 
     def learn_many(self, samples: Sequence[Sample]) -> None:
         """Validate all samples first, then learn them in order (batched if supported)."""
@@ -104,8 +106,6 @@ class Learner:
             raise self._failed("jacobian(q)", exc) from exc
         shape = (self.spec.n_task, self.spec.n_joints)
         if getattr(J, "shape", None) != shape:
-            from kinlearn.errors import PluginError
-
             raise PluginError(f"learner {self.name!r}: jacobian(q) returned shape "
                               f"{getattr(J, 'shape', type(J).__name__)}, expected {shape} "
                               "(n_task, n_joints)")
@@ -124,8 +124,6 @@ class Learner:
         except (TypeError, ValueError, OverflowError) as exc:
             raise self._failed("n_rfs", exc) from exc
         if count < 0 or count != raw:
-            from kinlearn.errors import PluginError
-
             raise PluginError(f"learner {self.name!r} (version {self.version}): n_rfs is "
                               f"{raw!r}, expected a non-negative whole number")
         return count

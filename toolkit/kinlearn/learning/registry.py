@@ -10,8 +10,8 @@ from importlib import metadata
 from types import MappingProxyType
 from typing import Any
 
-from kinlearn.errors import KinlearnError, PluginError, PluginLoadError, UnknownNameError
-from kinlearn.learning.model import Learner
+from kinlearn.errors import KinlearnError, PluginLoadError, UnknownNameError
+from kinlearn.learning.model import Learner, plugin_failed
 from kinlearn.learning.params import build_params
 from kinlearn.learning.plugin import LearnerPlugin
 from kinlearn.learning.types import LearnerSpec, RegressionSpec, Regressor
@@ -102,8 +102,8 @@ def create(name: str, spec: LearnerSpec, /, **params: Any) -> Learner:
     except (KinlearnError, ValueError):
         raise
     except Exception as exc:  # noqa: BLE001 - a plugin's bug, reported with its name
-        raise PluginError(f"learner {name!r} ({info.distribution} {info.version}): create() "
-                          f"raised {type(exc).__name__}: {exc}") from exc
+        raise plugin_failed(f"learner {name!r} ({info.distribution} {info.version})", "create()",
+                            exc) from exc
     return Learner(impl=impl, name=name, version=info.version, spec=spec, params=p,
                    local=info.plugin.local)
 
