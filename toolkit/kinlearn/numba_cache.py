@@ -11,6 +11,9 @@ before any compiled module is imported::
 
     from kinlearn.numba_cache import drop_stale_cache
     drop_stale_cache(__file__)
+
+It also records a package whose cache held no compiled kernels, so that commands can say, with
+:func:`cold_note`, that the first steps will compile.
 """
 
 from __future__ import annotations
@@ -18,9 +21,13 @@ from __future__ import annotations
 import hashlib
 from pathlib import Path
 
-__all__ = ["drop_stale_cache", "sources_digest"]
+__all__ = ["cold_note", "drop_stale_cache", "sources_digest"]
 
 STAMP = "kinlearn.sources.sha1"
+
+# Package folders whose cache held no compiled kernels when this process imported them (first
+# use on this machine, or sources changed): their first calls compile, which can take minutes.
+_COLD: set[Path] = set()
 
 
 def sources_digest(package: Path) -> str:
@@ -47,9 +54,12 @@ def drop_stale_cache(package: str | Path) -> bool:
     digest = sources_digest(package)
     try:
         if stamp.read_text() == digest:
+            if not any(cache.glob("*.nbi")):
+                _COLD.add(package)
             return False
     except OSError:
         pass
+    _COLD.add(package)
     try:
         cache.mkdir(exist_ok=True)
         for f in list(cache.glob("*.nbi")) + list(cache.glob("*.nbc")):
@@ -58,3 +68,22 @@ def drop_stale_cache(package: str | Path) -> bool:
     except OSError:
         return False
     return True
+
+
+def cold_note(module: str) -> str | None:
+    """A one-line notice if the package of ``module`` had no compiled kernels cached, else None.
+
+    ``module`` is a module name or an entry point's value (``"kinlearn_xcsf.plugin:plugin"``);
+    its top-level package must be imported already (loading the plugin imports it). Commands
+    print the notice before long work, so that a first run does not look stalled.
+    """
+    import sys
+
+    top = module.split(":", 1)[0].split(".", 1)[0]
+    mod = sys.modules.get(top)
+    path = getattr(mod, "__file__", None)
+    if path is None or Path(path).resolve().parent not in _COLD:
+        return None
+    return (f"{top}: no compiled kernels cached on this machine yet (first use, or its sources "
+            "changed); Numba compiles them during the first steps, up to a few minutes per "
+            "process. Later runs load them from the cache.")

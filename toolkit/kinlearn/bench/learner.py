@@ -22,6 +22,7 @@ from kinlearn.cli_util import parse_overrides
 from kinlearn.jacobian_metrics import errors_at
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.learning import create, discover
+from kinlearn.learning.registry import compile_notice
 from kinlearn.robots import load_robot
 from kinlearn.testing.streams import TaskPositions, kinematic_stream
 
@@ -65,6 +66,10 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     say = progress(args)
     say(f"bench learner {args.name}: {args.warmup} warm-up samples, then {args.repeats} timed "
         f"repeats of {args.samples}")
+    notice = compile_notice(args.name)
+    if notice:
+        say(notice + (" The warm-up absorbs it; the timings do not include it." if args.warmup
+                      else " With --warmup 0 the first repeat includes it."))
     for s in samples[: args.warmup]:
         learner.learn(s)
         learner.jacobian(s.q)

@@ -133,6 +133,12 @@ def run_scenario(sc: Scenario, out: Path, *, workers: int = 1, progress: bool = 
               "in this summary", file=sys.stderr)
     todo = [i for i in range(sc.runs) if i not in done]
     n_phases = -(-sc.protocol.train_steps // sc.protocol.test_every)
+    if progress and todo:
+        from kinlearn.learning.registry import compile_notice
+
+        notice = compile_notice(sc.learner.name)
+        if notice:
+            print(notice, file=sys.stderr)
     bar = _Progress(len(todo) * n_phases, progress and bool(todo), sc.name)
     if done:
         print(f"{out}: {len(done)} completed run(s) kept, {len(todo)} to run", file=sys.stderr)

@@ -88,6 +88,17 @@ def discover(*, refresh: bool = False) -> Catalog:
     return _installed()
 
 
+def compile_notice(name: str) -> str | None:
+    """A notice that learner ``name``'s compiled kernels are not cached yet, or None.
+
+    See :func:`kinlearn.numba_cache.cold_note`; None as well for a name no plugin holds.
+    """
+    from kinlearn.numba_cache import cold_note
+
+    info = discover().plugins.get(name)
+    return cold_note(info.entry_point) if info is not None else None
+
+
 def create(name: str, spec: LearnerSpec, /, **params: Any) -> Learner:
     """Build the Jacobian learner ``name`` for ``spec`` with validated ``params``.
 
