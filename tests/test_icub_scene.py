@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -57,6 +58,10 @@ def test_mesh_cache_is_written_once_and_reused(tmp_path, monkeypatch):
     text = (folder / parts[0].file).read_text()
     assert "\nvn " in text and "\nf " in text, "OBJ without normals or faces"
     assert not [p for p in (tmp_path / "cache").iterdir() if ".tmp-" in p.name]
+    # a shared cache: the folder gets the umask's permissions, not mkdtemp's 0700
+    mask = os.umask(0)
+    os.umask(mask)
+    assert folder.stat().st_mode & 0o777 == 0o777 & ~mask
     stamp = (folder / parts[0].file).stat().st_mtime_ns
     folder2, table2 = meshes.convert_meshes(urdf, robot.package_dirs)
     assert folder2 == folder and table2 == table

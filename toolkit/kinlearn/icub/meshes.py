@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from kinlearn.errors import KinlearnError
+from kinlearn.learning.persistence import atomic_write_bytes, current_umask
 
 FORMAT_VERSION = 2
 """Bump when the conversion output changes, to invalidate old caches."""
@@ -182,6 +183,7 @@ def convert_meshes(urdf: Path, package_dirs: tuple[Path, ...]
     folder.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=folder.name + ".tmp-", dir=folder.parent))
     try:
+        os.chmod(tmp, 0o777 & ~current_umask())   # a shared cache, not mkdtemp's 0700
         table: dict[str, list[MeshPart]] = {}
         for uri, src in sources.items():
             table[uri] = _convert_one(src, tmp, Path(src).stem)
@@ -238,14 +240,5 @@ def rewrite_visuals(root: ET.Element, table: dict[str, list[MeshPart]], mesh_dir
 
 
 def write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and a rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".tmp-", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    """Write ``text`` (UTF-8) to ``path`` atomically, with the permissions ``open`` would give."""
+    atomic_write_bytes(path, text.encode("utf-8"))
