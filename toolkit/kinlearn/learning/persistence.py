@@ -21,7 +21,18 @@ FORMAT = "kinlearn-model/1"
 
 
 def current_umask() -> int:
-    """The process' umask (read by setting and restoring it)."""
+    """The process' umask.
+
+    Read from ``/proc/self/status`` where there is one; elsewhere by setting and restoring it,
+    which another thread creating a file in between would see.
+    """
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
     mask = os.umask(0)
     os.umask(mask)
     return mask
