@@ -3,6 +3,7 @@
 import json
 
 import numpy as np
+import pytest
 
 from kinlearn.bench.common import current_rss_mib, memory_info, state_bytes
 from kinlearn.cli import main
@@ -37,6 +38,7 @@ def test_bench_learner_reports_the_model_size(tmp_path):
     assert mem["peak_rss_mib"] > mem["model_bytes"] / 2**20
 
 
+@pytest.mark.xdist_group("lwpr")   # LWPR compiles on the LWPR tests' worker (their conftest.py)
 def test_bench_fa_reports_model_sizes_per_variant(tmp_path):
     out = tmp_path / "fa.json"
     assert main(["bench", "fa", "--learner", "lwpr", "--function", "cross2d",

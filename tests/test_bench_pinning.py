@@ -49,3 +49,27 @@ def test_pinning_is_recorded_and_an_unknown_forced_core_is_a_clear_error(monkeyp
     finally:
         os.sched_setaffinity(0, allowed)
         monkeypatch.setattr(common, "_PINNED", None)
+
+
+@pytest.mark.skipif(not hasattr(os, "sched_getaffinity"), reason="no CPU affinity here")
+def test_a_benchmark_run_gives_the_process_its_cores_back(monkeypatch, tmp_path):
+    from kinlearn.cli import main
+
+    allowed = os.sched_getaffinity(0)
+    if len(allowed) < 2:
+        pytest.skip("one core: nothing to give back")
+    seen, before = [], common._PINNED
+
+    @common.restores_affinity
+    def run():
+        common.pin_one_core(sample_s=0.01)
+        seen.append(os.sched_getaffinity(0))
+        return common.machine_info()["cpu_pinned"]
+
+    pinned = run()
+    assert len(seen[0]) == 1 and pinned in allowed
+    assert os.sched_getaffinity(0) == allowed and common._PINNED == before
+    # the same through the command line, in this process
+    assert main(["bench", "learner", "linear", "--samples", "50", "--warmup", "0",
+                 "--repeats", "1", "--quiet", "--json", str(tmp_path / "b.json")]) == 0
+    assert os.sched_getaffinity(0) == allowed

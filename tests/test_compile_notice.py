@@ -31,8 +31,14 @@ def test_a_package_without_cached_kernels_gets_a_notice_and_a_cached_one_none(tm
     _import(tmp_path, "kl_cold_pkg", monkeypatch)
     note = numba_cache.cold_note("kl_cold_pkg.plugin:plugin")
     assert note is not None and note.startswith("kl_cold_pkg: no compiled kernels cached")
-    # the same sources and a compiled kernel in the cache: a later process is warm
-    (pkg / "__pycache__" / "mod.f-1.py311.nbi").write_bytes(b"")
+    assert numba_cache.cold_note("kl_cold_pkg") is None, "given once per process"
+    # an index of another Python's kernels does not make the cache warm for this one
+    other = f"py{sys.version_info[0]}{sys.version_info[1] - 1}"
+    (pkg / "__pycache__" / f"mod.f-1.{other}.nbi").write_bytes(b"")
+    _import(tmp_path, "kl_cold_pkg", monkeypatch)
+    assert numba_cache.cold_note("kl_cold_pkg") is not None
+    # the same sources and a compiled kernel of this Python in the cache: a later process is warm
+    (pkg / "__pycache__" / f"mod.f-1{numba_cache._INDEX_SUFFIX}").write_bytes(b"")
     monkeypatch.setattr(numba_cache, "_COLD", set())
     _import(tmp_path, "kl_cold_pkg", monkeypatch)
     assert numba_cache.cold_note("kl_cold_pkg") is None
@@ -41,6 +47,11 @@ def test_a_package_without_cached_kernels_gets_a_notice_and_a_cached_one_none(tm
     _import(tmp_path, "kl_cold_pkg", monkeypatch)
     assert numba_cache.cold_note("kl_cold_pkg") is not None
     assert not list((pkg / "__pycache__").glob("*.nbi"))
+    # NUMBA_CACHE_DIR moves Numba's cache: the folder beside the sources says nothing
+    (pkg / "extra.py").write_text("X = 2\n")
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "elsewhere"))
+    _import(tmp_path, "kl_cold_pkg", monkeypatch)
+    assert numba_cache.cold_note("kl_cold_pkg") is None
     # a module that is not imported, or not a plugin's package: no notice
     assert numba_cache.cold_note("no_such_package_here") is None
     assert registry.compile_notice("no-such-learner") is None

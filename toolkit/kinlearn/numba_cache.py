@@ -19,6 +19,8 @@ It also records a package whose cache held no compiled kernels, so that commands
 from __future__ import annotations
 
 import hashlib
+import os
+import sys
 from pathlib import Path
 
 __all__ = ["cold_note", "drop_stale_cache", "sources_digest"]
@@ -54,12 +56,11 @@ def drop_stale_cache(package: str | Path) -> bool:
     digest = sources_digest(package)
     try:
         if stamp.read_text() == digest:
-            if not any(cache.glob("*.nbi")):
-                _COLD.add(package)
+            if not any(cache.glob(f"*{_INDEX_SUFFIX}")):
+                _mark_cold(package)
             return False
     except OSError:
         pass
-    _COLD.add(package)
     try:
         cache.mkdir(exist_ok=True)
         for f in list(cache.glob("*.nbi")) + list(cache.glob("*.nbc")):
@@ -67,7 +68,18 @@ def drop_stale_cache(package: str | Path) -> bool:
         stamp.write_text(digest)
     except OSError:
         return False
+    _mark_cold(package)
     return True
+
+
+# Numba's index file of a cached function for this Python: ``<module>.<func>-<line>.py311.nbi``.
+_INDEX_SUFFIX = f".py{sys.version_info[0]}{sys.version_info[1]}.nbi"
+
+
+def _mark_cold(package: Path) -> None:
+    # With NUMBA_CACHE_DIR Numba caches elsewhere, and the folder beside the sources says nothing.
+    if not os.environ.get("NUMBA_CACHE_DIR"):
+        _COLD.add(package)
 
 
 def cold_note(module: str) -> str | None:
@@ -75,15 +87,14 @@ def cold_note(module: str) -> str | None:
 
     ``module`` is a module name or an entry point's value (``"kinlearn_xcsf.plugin:plugin"``);
     its top-level package must be imported already (loading the plugin imports it). Commands
-    print the notice before long work, so that a first run does not look stalled.
+    print the notice before long work, so that a first run does not look stalled. It is given
+    once per process and package. No notice when ``NUMBA_CACHE_DIR`` moves the cache elsewhere.
     """
-    import sys
-
     top = module.split(":", 1)[0].split(".", 1)[0]
-    mod = sys.modules.get(top)
-    path = getattr(mod, "__file__", None)
+    path = getattr(sys.modules.get(top), "__file__", None)
     if path is None or Path(path).resolve().parent not in _COLD:
         return None
+    _COLD.discard(Path(path).resolve().parent)   # once per process: the first run fills the cache
     return (f"{top}: no compiled kernels cached on this machine yet (first use, or its sources "
             "changed); Numba compiles them during the first steps, up to a few minutes per "
             "process. Later runs load them from the cache.")

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from kinlearn.kinematics import Kinematics
 from kinlearn.learning import Sample
 from kinlearn.robots import load_robot
+from kinlearn.testing import keep_on_one_worker
 
 
 @pytest.fixture(scope="session")
@@ -37,3 +40,8 @@ def _central_differences(f, q, h=1e-6):
 def fd_jacobian():
     """``fd_jacobian(f, q, h=1e-6)``: the central finite-difference Jacobian of f at q."""
     return _central_differences
+
+
+def pytest_collection_modifyitems(config, items):
+    # Numba compiles this plugin's kernels for minutes on a fresh machine: once, on one worker.
+    keep_on_one_worker(config, items, Path(__file__).parent, "lwpr")

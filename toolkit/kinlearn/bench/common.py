@@ -2,20 +2,23 @@
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import platform
 import resource
 import statistics
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from importlib import metadata
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from kinlearn.errors import ConfigError
 from kinlearn.learning.persistence import atomic_write_bytes
 
+
+T = TypeVar("T")
 
 _PINNED: int | None = None  # the core pin_one_core chose in this process
 
@@ -155,6 +158,33 @@ def pick_core(allowed: Sequence[int], before: dict[int, tuple[int, int]],
         return db / dt if dt > 0 else 0.0
 
     return min(sorted(allowed), key=busy)
+
+
+def restores_affinity(func: Callable[..., T]) -> Callable[..., T]:
+    """Decorator of a benchmark's ``run``: the CPU affinity after it is the one before it.
+
+    ``run`` pins its process to one core (:func:`pin_one_core`). From the command line the
+    process ends there, but a caller in the same process (a notebook, a test, two pytest
+    workers on two cores) would otherwise keep one core for good.
+    """
+    @functools.wraps(func)
+    def wrapper(*args: Any, **kwargs: Any) -> T:
+        global _PINNED
+        try:
+            cores = os.sched_getaffinity(0)
+        except (AttributeError, OSError):
+            return func(*args, **kwargs)
+        pinned = _PINNED
+        try:
+            return func(*args, **kwargs)
+        finally:
+            _PINNED = pinned
+            try:
+                os.sched_setaffinity(0, cores)
+            except OSError:
+                pass
+
+    return wrapper
 
 
 def pin_one_core(sample_s: float = 0.25) -> int | None:

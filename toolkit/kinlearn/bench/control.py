@@ -23,7 +23,15 @@ from typing import Any, cast
 
 import numpy as np
 
-from kinlearn.bench.common import add_quiet, machine_info, memory_info, pin_one_core, progress, summarize
+from kinlearn.bench.common import (
+    add_quiet,
+    machine_info,
+    memory_info,
+    pin_one_core,
+    progress,
+    restores_affinity,
+    summarize,
+)
 from kinlearn.control import (
     DEFAULT_SOLVER,
     available_solvers,
@@ -170,6 +178,7 @@ def _time_reach(kind: str, tk: TaskKinematics, tasks: list[Any], repeats: int
     return {"steps_per_s": s["median"], "steps_per_s_repeats": s, "steps": steps}
 
 
+@restores_affinity
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Time every controller on every robot; report medians over repeats."""
     pin_one_core()

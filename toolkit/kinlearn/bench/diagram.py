@@ -15,7 +15,15 @@ from typing import Any
 
 import numpy as np
 
-from kinlearn.bench.common import add_quiet, machine_info, memory_info, pin_one_core, progress, summarize
+from kinlearn.bench.common import (
+    add_quiet,
+    machine_info,
+    memory_info,
+    pin_one_core,
+    progress,
+    restores_affinity,
+    summarize,
+)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -174,6 +182,7 @@ def _load() -> list[float]:
         return []
 
 
+@restores_affinity
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Time the engines on the analytic and linear scenarios and Drake's bare overhead."""
     if args.scenario and args.scenario.startswith("icub"):

@@ -35,6 +35,7 @@ from kinlearn.bench.common import (
     machine_info,
     memory_info,
     pin_one_core,
+    restores_affinity,
     progress,
     save_json,
     state_bytes,
@@ -275,6 +276,7 @@ def figure_cross2d(path: str, grid: int, G: np.ndarray, g: np.ndarray, pred: np.
 
 
 # ------------------------------------------------------------------------------ run
+@restores_affinity
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Run the benchmark described by ``args``; returns a JSON-able dict."""
     if getattr(args, "from_json", None):

@@ -20,7 +20,15 @@ from typing import Any
 
 import numpy as np
 
-from kinlearn.bench.common import add_quiet, machine_info, memory_info, pin_one_core, progress, summarize
+from kinlearn.bench.common import (
+    add_quiet,
+    machine_info,
+    memory_info,
+    pin_one_core,
+    progress,
+    restores_affinity,
+    summarize,
+)
 
 MODES = ("ideal", "stereo", "pointcloud")
 
@@ -161,6 +169,7 @@ def time_physics(sc: Any, ticks: int) -> float:
     return 1e3 * (time.perf_counter() - t0) / ticks
 
 
+@restores_affinity
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Time every requested perception mode; JSON-able result."""
     from kinlearn.icub.config import load_icub_scenario

@@ -14,6 +14,7 @@ from kinlearn.bench.common import (
     machine_info,
     memory_info,
     pin_one_core,
+    restores_affinity,
     progress,
     state_bytes,
     summarize,
@@ -48,6 +49,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_quiet(parser)
 
 
+@restores_affinity
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Time learn(sample) + jacobian(q) per sample over repeats; report the median."""
     pin_one_core()
@@ -68,8 +70,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         f"repeats of {args.samples}")
     notice = compile_notice(args.name)
     if notice:
-        say(notice + (" The warm-up absorbs it; the timings do not include it." if args.warmup
-                      else " With --warmup 0 the first repeat includes it."))
+        say(notice + (" The warm-up absorbs most of it (kernels first needed later compile "
+                      "then)." if args.warmup else " With --warmup 0 the first repeat includes it."))
     for s in samples[: args.warmup]:
         learner.learn(s)
         learner.jacobian(s.q)

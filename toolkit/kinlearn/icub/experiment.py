@@ -24,6 +24,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -37,6 +38,7 @@ from kinlearn.icub.description import SERVO_ROBOT
 from kinlearn.icub.session import ServoSession, TaskResult
 from kinlearn.icub.tasks import TrainingTargets, asterisk_targets
 from kinlearn.learning.persistence import atomic_write_bytes
+from kinlearn.learning.registry import compile_notice
 from kinlearn.metrics import task_metrics
 
 CURVE = ("train_step", "gr", "pe", "ae_deg", "pe_head", "ae_head_deg", "steps", "resets",
@@ -214,6 +216,10 @@ def run(scenario: str | Path | dict[str, Any], out_dir: str | Path,
     previous = out / "scenario.yaml"
     same = previous.is_file() and yaml.safe_load(previous.read_text()) == resolved
     atomic_write_bytes(previous, yaml.safe_dump(resolved, sort_keys=False).encode())
+    if progress:
+        notice = compile_notice(sc.learner.name)
+        if notice:
+            print(notice, file=sys.stderr)
     results = []
     for i in range(sc.runs):
         res_file = out / "runs" / f"{i:03d}" / "result.json"

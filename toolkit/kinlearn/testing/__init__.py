@@ -15,7 +15,7 @@ or get one pytest test per check::
 """
 
 from kinlearn.testing.checks import Check, ConformanceError, KitConfig, check_learner, iter_checks
-from kinlearn.testing.pytest_helper import learner_checks
+from kinlearn.testing.pytest_helper import keep_on_one_worker, learner_checks
 from kinlearn.testing.streams import (
     TaskPositions,
     constant_problem,
@@ -33,6 +33,7 @@ __all__ = [
     "constant_problem",
     "constant_stream",
     "iter_checks",
+    "keep_on_one_worker",
     "kinematic_stream",
     "learner_checks",
     "relative_error",

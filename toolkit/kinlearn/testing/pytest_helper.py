@@ -1,8 +1,9 @@
-"""``learner_checks``: one pytest test id per conformance check."""
+"""Pytest helpers: one test id per conformance check; one xdist worker per compiled plugin."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
+from pathlib import Path
 from typing import Any, TypeVar
 
 from kinlearn.learning.plugin import LearnerPlugin
@@ -21,3 +22,24 @@ def learner_checks(plugin: LearnerPlugin, config: KitConfig | None = None,
         cfg = KitConfig(**{**cfg.__dict__, **overrides})
     checks = list(iter_checks(plugin, cfg))
     return pytest.mark.parametrize("check", checks, ids=[c.name for c in checks])
+
+
+def keep_on_one_worker(config: Any, items: Iterable[Any], folder: str | Path, group: str) -> None:
+    """Mark the collected tests under ``folder`` to run on one pytest-xdist worker.
+
+    For a plugin whose kernels take long to compile (Numba): on a fresh machine a second worker
+    that starts its tests before the first has written the on-disk cache compiles them again.
+    Call it from the tests folder's ``conftest.py`` (it does nothing without pytest-xdist, and
+    groups only take effect with ``--dist loadgroup``)::
+
+        def pytest_collection_modifyitems(config, items):
+            keep_on_one_worker(config, items, Path(__file__).parent, "myplugin")
+    """
+    import pytest
+
+    if not config.pluginmanager.hasplugin("xdist"):
+        return
+    root = Path(folder).resolve()
+    for item in items:
+        if Path(item.path).resolve().is_relative_to(root):
+            item.add_marker(pytest.mark.xdist_group(group))
