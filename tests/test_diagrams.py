@@ -18,6 +18,7 @@ def test_drake_and_direct_engines_give_the_same_numbers(name):
     sc = _short(name)
     a, b = run_direct(sc, seed=2), run_drake(sc, seed=2)
     assert a.curve == b.curve
+    assert a.tasks == b.tasks and len(a.tasks) == sc.protocol.test_tasks
     if hasattr(a.parts.source, "learner"):
         q = np.full(7, 0.3)
         np.testing.assert_array_equal(a.parts.source.learner.jacobian(q),

@@ -33,6 +33,20 @@ def test_retest_on_the_protocol_test_set_reproduces_the_final_metrics(linear_res
             assert row[k] == pytest.approx(run["final"][k], rel=1e-12, abs=1e-12)
 
 
+def test_per_task_metrics_are_the_tasks_whose_means_the_row_holds(linear_results, tmp_path):
+    out = tmp_path / "rt.json"
+    assert main(["retest", str(linear_results), "--run", "0", "--per-task", "--json",
+                 str(out), "--no-progress"]) == 0
+    (row,) = json.loads(out.read_text())["rows"]
+    scenario = load_scenario(str(linear_results / "scenario.yaml"))
+    assert len(row["tasks"]) == scenario.protocol.test_tasks
+    for k in ("gr", "pe", "ae_deg", "steps"):
+        assert np.mean([t[k] for t in row["tasks"]]) == pytest.approx(row[k], rel=1e-12)
+    assert {t["gr"] for t in row["tasks"]} <= {0.0, 100.0}
+    assert len({t["pe"] for t in row["tasks"]}) > 1          # tasks, not copies of the mean
+    assert "tasks" not in retest(linear_results, [424242], runs=[0])["rows"][0]
+
+
 def test_retest_on_other_test_sets_gives_other_tasks(linear_results, tmp_path, capsys):
     out = tmp_path / "rt.json"
     assert main(["retest", str(linear_results), "--test-seed", "1", "--test-seed", "2",

@@ -105,7 +105,7 @@ def _cmd_retest(args: argparse.Namespace) -> int:
     report = retest(args.results, args.test_seed or [424242], runs=args.run,
                     overrides=parse_overrides(args.set),
                     learner_params=parse_overrides(args.learner_set),
-                    progress=not args.no_progress)
+                    progress=not args.no_progress, per_task=args.per_task)
     print(f"{'test_seed':>10} {'gr':>7} {'pe':>7} {'ae_deg':>7} {'steps':>7} {'jac_err':>8} "
           f"{'dir_err':>8}   (medians over the runs)")
     for ts, m in report["median_by_test_seed"].items():
@@ -240,6 +240,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="change a parameter of the saved models for the test, keeping their "
                         "learned state, e.g. --learner-set closest_k=20 (xcsf)")
     p.add_argument("--json", help="also write every run's metrics to this JSON file")
+    p.add_argument("--per-task", action="store_true",
+                   help="with --json: each run's metrics per test task as well (`tasks`)")
     p.add_argument("--figure", help="also draw box plots per test set into this PNG file")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_retest)

@@ -155,4 +155,5 @@ def run_drake(sc: Scenario, seed: int,
     ticks = ticks_of(rd, sim)
     return RunResult(seed=seed, curve=rd.machine.curve, final=dict(rd.machine.curve[-1]),
                      parts=rd.parts, control_steps=ticks,
-                     stats=dict(getattr(rd.parts.controller, "stats", {})))
+                     stats=dict(getattr(rd.parts.controller, "stats", {})),
+                     tasks=rd.machine.last_tasks)

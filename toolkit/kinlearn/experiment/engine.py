@@ -35,6 +35,8 @@ class RunResult:
         final: the metrics of the last test phase.
         parts: the run's pieces (the learner is ``parts.source.learner`` for learned sources).
         control_steps: control steps simulated (training and test).
+        tasks: the last test phase per task, in the test set's order: ``{gr, pe, ae_deg,
+            steps}`` each (``final`` holds their means).
     """
 
     seed: int
@@ -42,6 +44,7 @@ class RunResult:
     final: dict[str, Any]
     parts: RunParts
     control_steps: int = 0
+    tasks: list[dict[str, float]] = field(default_factory=list)
     stats: dict[str, Any] = field(default_factory=dict)
 
 
@@ -88,4 +91,5 @@ def run_direct(sc: Scenario, seed: int,
         steps += 1
     final = dict(machine.curve[-1])
     return RunResult(seed=seed, curve=machine.curve, final=final, parts=parts,
-                     control_steps=steps, stats=dict(getattr(ctrl, "stats", {})))
+                     control_steps=steps, stats=dict(getattr(ctrl, "stats", {})),
+                     tasks=machine.last_tasks)

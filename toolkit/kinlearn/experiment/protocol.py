@@ -86,6 +86,7 @@ class ProtocolMachine:
         self.n_rfs = n_rfs
         self.on_phase = on_phase
         self.curve: list[dict[str, Any]] = []
+        self.last_tasks: list[dict[str, float]] = []   # per-task metrics of the latest test
         self.done = False
         self.n_phases = -(-cfg.train_steps // cfg.test_every)
         self.train_step = 0
@@ -190,6 +191,7 @@ class ProtocolMachine:
                "train_gr": 100.0 * self._train_reached / max(self._train_tasks, 1),
                "train_tasks": self._train_tasks}
         self._train_reached = self._train_tasks = 0
+        self.last_tasks = list(self._results)
         self.curve.append(row)
         if self.on_phase is not None:
             self.on_phase(row)

@@ -64,7 +64,7 @@ def retest(results: str | Path, test_seeds: Sequence[int], *,
            runs: Sequence[int] | None = None,
            overrides: dict[str, Any] | None = None,
            learner_params: dict[str, Any] | None = None,
-           progress: bool = False) -> dict[str, Any]:
+           progress: bool = False, per_task: bool = False) -> dict[str, Any]:
     """Final metrics of each saved model on the test set of each seed.
 
     Args:
@@ -78,10 +78,13 @@ def retest(results: str | Path, test_seeds: Sequence[int], *,
         learner_params: parameters of the saved models to change for the test, e.g.
             ``{"closest_k": 20}``; each model is rebuilt with them and its saved state.
         progress: show a progress bar (on stderr) over the model x test-set phases.
+        per_task: also give each row ``tasks``, the metrics of every test task in the test
+            set's order (``{gr, pe, ae_deg, steps}``; the row's values are their means), to
+            see where on a test set two learners differ.
 
     Returns:
         ``{"results", "scenario", "rows": [{"run", "test_seed", gr, pe, ae_deg, steps,
-        jac_err}], "median_by_test_seed": {seed: {metric: median over runs}}}``.
+        jac_err[, tasks]}], "median_by_test_seed": {seed: {metric: median over runs}}}``.
     """
     folder = Path(results)
     if not folder.is_dir():
@@ -127,10 +130,13 @@ def retest(results: str | Path, test_seeds: Sequence[int], *,
                     **(overrides or {}),
                     "learner.init_from": str(model), "learner.params": {},
                     "protocol.train_steps": 0, "protocol.test_seed": int(ts)})
-                final = run_direct(sc, sc.seed + index).final
+                result = run_direct(sc, sc.seed + index)
                 rows.append({"run": index, "test_seed": int(ts),
-                             **{k: final[k] for k in COLUMNS}})
+                             **{k: result.final[k] for k in COLUMNS}})
+                if per_task:
+                    rows[-1]["tasks"] = [dict(t) for t in result.tasks]
                 if bar is not None:
+                    final = result.final
                     bar.set_postfix(run=index, test_seed=int(ts), gr=f"{final['gr']:.0f}",
                                     ae=f"{final['ae_deg']:.1f}", refresh=False)
                     bar.update(1)
