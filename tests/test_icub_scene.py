@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -13,6 +12,7 @@ pytest.importorskip("pydrake")
 pytest.importorskip("trimesh")
 
 from kinlearn.icub import meshes  # noqa: E402
+from kinlearn.learning.persistence import current_umask  # noqa: E402
 from kinlearn.icub.description import (  # noqa: E402
     load_additions,
     matrix_to_rpy,
@@ -59,9 +59,7 @@ def test_mesh_cache_is_written_once_and_reused(tmp_path, monkeypatch):
     assert "\nvn " in text and "\nf " in text, "OBJ without normals or faces"
     assert not [p for p in (tmp_path / "cache").iterdir() if ".tmp-" in p.name]
     # a shared cache: the folder gets the umask's permissions, not mkdtemp's 0700
-    mask = os.umask(0)
-    os.umask(mask)
-    assert folder.stat().st_mode & 0o777 == 0o777 & ~mask
+    assert folder.stat().st_mode & 0o777 == 0o777 & ~current_umask()
     stamp = (folder / parts[0].file).stat().st_mtime_ns
     folder2, table2 = meshes.convert_meshes(urdf, robot.package_dirs)
     assert folder2 == folder and table2 == table

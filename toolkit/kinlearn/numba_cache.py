@@ -31,6 +31,9 @@ STAMP = "kinlearn.sources.sha1"
 # use on this machine, or sources changed): their first calls compile, which can take minutes.
 _COLD: set[Path] = set()
 
+# Numba's index file of a cached function for this Python: ``<module>.<func>-<line>.py311.nbi``.
+_INDEX_SUFFIX = f".py{sys.version_info[0]}{sys.version_info[1]}.nbi"
+
 
 def sources_digest(package: Path) -> str:
     """SHA-1 over the names and contents of the package's ``*.py`` files."""
@@ -72,10 +75,6 @@ def drop_stale_cache(package: str | Path) -> bool:
     return True
 
 
-# Numba's index file of a cached function for this Python: ``<module>.<func>-<line>.py311.nbi``.
-_INDEX_SUFFIX = f".py{sys.version_info[0]}{sys.version_info[1]}.nbi"
-
-
 def _mark_cold(package: Path) -> None:
     # With NUMBA_CACHE_DIR Numba caches elsewhere, and the folder beside the sources says nothing.
     if not os.environ.get("NUMBA_CACHE_DIR"):
@@ -92,9 +91,10 @@ def cold_note(module: str) -> str | None:
     """
     top = module.split(":", 1)[0].split(".", 1)[0]
     path = getattr(sys.modules.get(top), "__file__", None)
-    if path is None or Path(path).resolve().parent not in _COLD:
+    package = Path(path).resolve().parent if path is not None else None
+    if package not in _COLD:
         return None
-    _COLD.discard(Path(path).resolve().parent)   # once per process: the first run fills the cache
+    _COLD.discard(package)   # once per process: the first run fills the cache
     return (f"{top}: no compiled kernels cached on this machine yet (first use, or its sources "
             "changed); Numba compiles them during the first steps, up to a few minutes per "
             "process. Later runs load them from the cache.")

@@ -35,8 +35,8 @@ from kinlearn.bench.common import (
     machine_info,
     memory_info,
     pin_one_core,
-    restores_affinity,
     progress,
+    restores_affinity,
     save_json,
     state_bytes,
 )
