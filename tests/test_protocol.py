@@ -172,3 +172,48 @@ def test_train_from_start_changes_training_only_when_set():
     b = run_direct(_short("arm7-cartesian-linear", **{"protocol.train_from_start": True}), 3)
     assert a.curve != b.curve
     assert b.final["train_tasks"] > 0
+
+
+def test_the_hand_path_metrics_equal_the_task_space_ones_in_cartesian_space():
+    res = run_direct(_short("arm7-cartesian-linear"), seed=2)
+    assert res.final["pe"] < 99.0       # a poor learner: the two pairs below are not trivially 100/0
+    for row in (res.final, *res.tasks):
+        assert row["pe_cart"] == row["pe"] and row["ae_cart_deg"] == row["ae_deg"]
+
+
+def test_egocentric_tests_also_measure_the_hand_path_in_cartesian_space():
+    """A hand moving on a straight line to its target point: pe_cart 100, ae_cart 0; the same
+    path in egocentric coordinates (a curve) gets the task space's own, different figures."""
+    from kinlearn.experiment.protocol import ProtocolMachine
+    from kinlearn.metrics import task_metrics
+
+    sc = load_scenario("arm7-egocentric-analytic", {"protocol.train_steps": 0,
+                                                     "protocol.test_tasks": 3})
+    parts = parts_of(sc, 0)
+    tk, dt = parts.tk, sc.plant.dt
+    machine = ProtocolMachine(sc.protocol, dt, parts.test_tasks, iter(parts.training), lambda: 0)
+    J = np.zeros((3, 7))
+    q = parts.test_tasks[0].q_start
+    machine.observe(q, tk.position(q), tk.task(q), J, J)          # after start(): to the tests
+    thr = sc.protocol.goal_threshold
+    paths = []
+    for task in parts.test_tasks:
+        p0 = tk.position(task.q_start)
+        dist = np.linalg.norm(task.p_target - p0)
+        assert dist > 2 * thr
+        # five points short of the goal ball, then the target point: the goal is hit last
+        s = np.append(np.linspace(0.0, 1.0 - 1.5 * thr / dist, 5), 1.0)
+        paths.append([p0 + si * (task.p_target - p0) for si in s])
+        for p in paths[-1]:
+            machine.observe(task.q_start, p, tk.task_map.map(p), J, J)
+    rows = machine.last_tasks
+    assert len(rows) == 3 and machine.curve[-1]["gr"] == 100.0
+    for task, row, path in zip(parts.test_tasks, rows, paths):
+        ego = task_metrics(np.array([tk.task_map.map(p) for p in path]), True, 5, task.x_target)
+        assert row["steps"] == 5
+        assert row["pe_cart"] == pytest.approx(100.0, abs=1e-9)
+        assert row["ae_cart_deg"] == pytest.approx(0.0, abs=1e-5)
+        assert row["pe"] == ego["pe"] and row["ae_deg"] == ego["ae_deg"]
+        assert row["ae_deg"] > 0.01                 # the straight line is a curve there
+    assert machine.curve[-1]["ae_cart_deg"] == pytest.approx(
+        np.mean([r["ae_cart_deg"] for r in rows]))

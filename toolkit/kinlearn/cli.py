@@ -107,10 +107,10 @@ def _cmd_retest(args: argparse.Namespace) -> int:
                     learner_params=parse_overrides(args.learner_set),
                     progress=not args.no_progress, per_task=args.per_task)
     print(f"{'test_seed':>10} {'gr':>7} {'pe':>7} {'ae_deg':>7} {'steps':>7} {'jac_err':>8} "
-          f"{'dir_err':>8}   (medians over the runs)")
+          f"{'dir_err':>8} {'pe_cart':>7} {'ae_cart':>7}   (medians over the runs)")
     for ts, m in report["median_by_test_seed"].items():
         print(f"{ts:>10} {m['gr']:7.1f} {m['pe']:7.2f} {m['ae_deg']:7.2f} {m['steps']:7.2f} "
-              f"{m['jac_err']:8.4f} {m['dir_err_deg']:8.2f}")
+              f"{m['jac_err']:8.4f} {m['dir_err_deg']:8.2f} {m['pe_cart']:7.2f} {m['ae_cart_deg']:7.2f}")
     if args.json:
         write_json(Path(args.json), report)
     if args.figure:

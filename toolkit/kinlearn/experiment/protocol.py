@@ -13,7 +13,11 @@ the next task's start posture (with ``train_from_start`` every task starts from 
 posture). Test: learning off, each task of the fixed test set from its
 start posture; metrics gr, pe, ae_deg, steps (kinlearn.metrics) and jac_err (mean relative
 Frobenius error of the Jacobian used against Pinocchio along the test trajectories) and
-dir_err_deg (the direction error of its inverse there, kinlearn.jacobian_metrics).
+dir_err_deg (the direction error of its inverse there, kinlearn.jacobian_metrics). Beside
+pe and ae_deg, measured in the controller's task space, pe_cart and ae_cart_deg are the same
+metrics of the hand's Cartesian path p_0..p_k to the target point [m]: in the Cartesian task
+space they equal pe and ae_deg; in another one (egocentric: angles [rad] and a distance [m] in
+one vector) they put runs of different task spaces on one scale.
 """
 
 from __future__ import annotations
@@ -51,7 +55,10 @@ class Command:
 
 
 CURVE_FIELDS = ("train_step", "gr", "pe", "ae_deg", "steps", "n_rfs", "jac_err", "dir_err_deg",
-                "train_gr", "train_tasks")
+                "train_gr", "train_tasks", "pe_cart", "ae_cart_deg")
+
+CART_METRICS = ("pe_cart", "ae_cart_deg")
+"""pe and ae_deg of the hand's Cartesian path, whatever the task space (module docstring)."""
 
 
 def _norm(a: FloatArray) -> float:
@@ -160,6 +167,7 @@ class ProtocolMachine:
     def _start_test_task(self) -> Command:
         task = self.test_tasks[self._test_i]
         self._xs: list[FloatArray] = []
+        self._ps: list[FloatArray] = []
         self._steps = 0
         self._fresh = True
         return Command(task.x_target, 0.0, False, task.q_start)
@@ -173,12 +181,16 @@ class ProtocolMachine:
         else:
             self._steps += 1
         self._xs.append(x.copy())
+        self._ps.append(p.copy())
         self._errs.append(_rel_err(J_used, J_true))
         self._dir_errs.append(direction_error_deg(J_used, J_true))
         reached = bool(_norm(p - task.p_target) < cfg.goal_threshold)
         if not reached and self._steps < cfg.step_limit:
             return Command(task.x_target, (self._steps + 1) * self.dt, False)
-        self._results.append(task_metrics(np.array(self._xs), reached, self._steps, task.x_target))
+        metrics = task_metrics(np.array(self._xs), reached, self._steps, task.x_target)
+        hand = task_metrics(np.array(self._ps), reached, self._steps, task.p_target)
+        metrics["pe_cart"], metrics["ae_cart_deg"] = hand["pe"], hand["ae_deg"]
+        self._results.append(metrics)
         self._test_i += 1
         if self._test_i < len(self.test_tasks):
             return self._start_test_task()
@@ -186,6 +198,7 @@ class ProtocolMachine:
 
     def _end_test(self) -> Command:
         row = {"train_step": self.train_step, **aggregate(self._results),
+               **{k: float(np.mean([r[k] for r in self._results])) for k in CART_METRICS},
                "n_rfs": int(self.n_rfs()), "jac_err": float(np.mean(self._errs)),
                "dir_err_deg": float(np.mean(self._dir_errs)),
                "train_gr": 100.0 * self._train_reached / max(self._train_tasks, 1),

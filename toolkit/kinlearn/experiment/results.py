@@ -13,7 +13,8 @@ import numpy as np
 from kinlearn.experiment.protocol import CURVE_FIELDS
 from kinlearn.learning.persistence import atomic_write_bytes
 
-METRICS = ("gr", "pe", "ae_deg", "steps", "n_rfs", "jac_err", "dir_err_deg")
+METRICS = ("gr", "pe", "ae_deg", "steps", "n_rfs", "jac_err", "dir_err_deg", "pe_cart",
+           "ae_cart_deg")
 
 
 def run_dir(out: Path, index: int) -> Path:

@@ -21,12 +21,13 @@ import numpy as np
 
 from kinlearn.errors import ConfigError
 from kinlearn.experiment.engine import run_direct
+from kinlearn.experiment.protocol import CART_METRICS
 from kinlearn.experiment.results import read_summary, summarized_runs
 from kinlearn.metrics import METRICS
 from kinlearn.scenario import load_scenario, read_yaml
 
 
-COLUMNS = (*METRICS, "jac_err", "dir_err_deg")
+COLUMNS = (*METRICS, "jac_err", "dir_err_deg", *CART_METRICS)
 """The metrics of each retest row and of the medians."""
 
 def saved_models(results: Path) -> list[tuple[int, Path]]:
@@ -79,12 +80,13 @@ def retest(results: str | Path, test_seeds: Sequence[int], *,
             ``{"closest_k": 20}``; each model is rebuilt with them and its saved state.
         progress: show a progress bar (on stderr) over the model x test-set phases.
         per_task: also give each row ``tasks``, the metrics of every test task in the test
-            set's order (``{gr, pe, ae_deg, steps}``; the row's values are their means), to
+            set's order (``{gr, pe, ae_deg, steps, pe_cart, ae_cart_deg}``; the row's values are their
+            means), to
             see where on a test set two learners differ.
 
     Returns:
         ``{"results", "scenario", "rows": [{"run", "test_seed", gr, pe, ae_deg, steps,
-        jac_err[, tasks]}], "median_by_test_seed": {seed: {metric: median over runs}}}``.
+        jac_err, dir_err_deg, pe_cart, ae_cart_deg[, tasks]}], "median_by_test_seed": {seed: {metric: median over runs}}}``.
     """
     folder = Path(results)
     if not folder.is_dir():

@@ -333,7 +333,7 @@ def print_table(summary: dict[str, Any], title: str = "") -> None:
     """The final metrics: median [min, max] over runs."""
     med, lo, hi = summary["median"], summary["min"], summary["max"]
     units = {"gr": "%", "pe": "%", "ae_deg": "deg", "steps": "", "n_rfs": "", "jac_err": "",
-             "dir_err_deg": "deg"}
+             "dir_err_deg": "deg", "pe_cart": "%", "ae_cart_deg": "deg"}
     if title:
         print(title)
     print(f"{'metric':<11} {'median':>10} {'min':>10} {'max':>10}  unit")
