@@ -116,3 +116,21 @@ def test_corrupt_files_in_a_results_folder_are_clear_errors_or_rerun(tmp_path, c
     (out / "scenario.yaml").write_bytes(b"\xff\xfe garbage")
     assert main(["run", "arm7-cartesian-linear", "--runs", "2", "--out", str(out), *FAST]) == 2
     assert "not a text file in UTF-8" in capsys.readouterr().err
+
+
+def test_learning_curves_add_the_hand_path_panels_where_they_differ(tmp_path):
+    from kinlearn.experiment.report import curve_panels
+
+    panels = {}
+    for name in ("arm7-cartesian-linear", "arm7-egocentric-linear"):
+        out = tmp_path / name
+        assert main(["run", name, "--runs", "1", "--out", str(out), *FAST]) == 0
+        curve = read_curve(out / "runs" / "000" / "curve.csv")
+        assert {"pe_cart", "ae_cart_deg"} <= set(curve)
+        panels[name] = curve_panels([curve])
+        assert "ae_deg" in panels[name] and "dir_err_deg" in panels[name]
+    assert "ae_cart_deg" not in panels["arm7-cartesian-linear"]         # equal to ae_deg there
+    assert panels["arm7-egocentric-linear"][-2:] == ["pe_cart", "ae_cart_deg"]
+    old = {k: v for k, v in read_curve(tmp_path / "arm7-egocentric-linear" / "runs" / "000"
+                                       / "curve.csv").items() if "cart" not in k}
+    assert "pe_cart" not in curve_panels([old])                        # folders before session 14

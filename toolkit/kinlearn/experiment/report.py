@@ -17,7 +17,21 @@ from kinlearn.learning.persistence import atomic_write_bytes
 LABELS = {"gr": "goals reached [%]", "pe": "path efficiency [%]", "ae_deg": "angular error [deg]",
           "steps": "steps per task", "n_rfs": "receptive fields", "jac_err": "Jacobian error",
           "dir_err_deg": "direction error of J's inverse [deg]",
-          "train_gr": "online GR (training) [%]"}
+          "train_gr": "online GR (training) [%]",
+          "pe_cart": "path efficiency, hand's path [%]",
+          "ae_cart_deg": "angular error, hand's path [deg]"}
+
+
+def curve_panels(curves: list[dict[str, np.ndarray]]) -> list[str]:
+    """The columns learning_curves.png draws: those every curve has (older folders lack some),
+    and the hand-path pair only where it differs from the task space's own (not in a Cartesian
+    run, where the two are equal)."""
+    keys = [k for k in ("gr", "pe", "ae_deg", "steps", "jac_err", "dir_err_deg", "n_rfs",
+                        "train_gr") if all(k in c for c in curves)]
+    keys += [k for k, own in (("pe_cart", "pe"), ("ae_cart_deg", "ae_deg"))
+             if all(k in c for c in curves)
+             and any(not np.array_equal(c[k], c[own]) for c in curves)]
+    return keys
 
 
 def _save(fig, path: Path) -> None:  # noqa: ANN001 - a matplotlib Figure
@@ -58,8 +72,7 @@ def make_figures(out: Path) -> list[Path]:
     if curves:
         n = min(len(c["train_step"]) for c in curves)
         x = curves[0]["train_step"][:n] / 1000.0
-        keys = [k for k in ("gr", "pe", "ae_deg", "steps", "jac_err", "dir_err_deg", "n_rfs",
-                            "train_gr") if all(k in c for c in curves)]   # older folders: no dir_err
+        keys = curve_panels(curves)
         cols = -(-len(keys) // 2)
         fig, axes = plt.subplots(2, cols, figsize=(4 * cols, 6), squeeze=False)
         for ax in axes.ravel()[len(keys):]:
