@@ -25,6 +25,15 @@ def test_drake_and_direct_engines_give_the_same_numbers(name):
                                       b.parts.source.learner.jacobian(q))
 
 
+def test_both_engines_take_the_branch_cut_the_short_way():
+    """Test set 1's tasks 29 and 32 cross phi = +-pi (tests/test_tasks.py)."""
+    sc = _short("arm7-egocentric-analytic", **{"protocol.test_seed": 1,
+                                                "protocol.test_tasks": 33})
+    a, b = run_direct(sc, seed=0), run_drake(sc, seed=0)
+    assert a.curve == b.curve and a.tasks == b.tasks
+    assert a.tasks[29]["gr"] == a.tasks[32]["gr"] == 100.0
+
+
 def test_both_engines_agree_when_every_training_task_starts_from_its_posture():
     sc = _short("arm7-cartesian-linear", **{"protocol.train_from_start": True})
     a, b = run_direct(sc, seed=4), run_drake(sc, seed=4)

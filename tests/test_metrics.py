@@ -66,3 +66,26 @@ def test_aggregate():
         aggregate([])
     with pytest.raises(ValueError, match="ae_deg"):
         aggregate([{"gr": 1.0, "pe": 1.0, "steps": 1.0}])
+
+
+def test_a_periodic_coordinate_is_measured_the_short_way_round():
+    """A straight egocentric path across phi = +-pi: perfect when phi is periodic; without that
+    information the 2 pi jump of the branch cut looks like a detour."""
+    phi = (2.9 + 0.1 * np.arange(5) + math.pi) % (2 * math.pi) - math.pi   # +0.1 rad per step
+    assert phi[-1] < 0 < phi[0]                                             # across the cut
+    x = np.column_stack([phi, np.linspace(0.0, 0.4, 5), np.full(5, 0.5)])
+    target = x[-1].copy()
+    wrapped = task_metrics(x, True, 4, target, periodic=(True, False, False))
+    assert wrapped["pe"] == pytest.approx(100.0) and wrapped["ae_deg"] == pytest.approx(0.0, abs=1e-5)
+    naive = task_metrics(x, True, 4, target)
+    assert naive["pe"] < 95.0 and naive["ae_deg"] > 10.0
+    # the target itself may be given on the other side of the cut
+    shifted = target + np.array([2 * math.pi, 0.0, 0.0])
+    again = task_metrics(x, True, 4, shifted, periodic=(True, False, False))
+    assert again == pytest.approx(wrapped)
+    # no periodic coordinate: the same numbers as without the argument, bit for bit
+    rng = np.random.default_rng(3)
+    y, t = rng.normal(size=(12, 3)), rng.normal(size=3)
+    assert task_metrics(y, False, 11, t, periodic=(False,) * 3) == task_metrics(y, False, 11, t)
+    with pytest.raises(ValueError, match="periodic"):
+        task_metrics(y, False, 11, t, periodic=(True, False))

@@ -136,3 +136,42 @@ def test_walk_equals_the_reference_bit_for_bit(robot, space, seed, delta):
         assert np.array_equal(t.q_start, q0)
         assert np.array_equal(t.q_goal, q1)
         assert np.array_equal(t.p_target, p1)
+
+
+def test_nearest_target_moves_a_periodic_coordinate_by_whole_turns_only():
+    from kinlearn.taskspace import nearest_target
+
+    periodic = (True, False, False)
+    x = np.array([3.0, 0.2, 0.5])
+    near = np.array([2.5, -0.1, 0.4])
+    assert nearest_target(x, near, periodic) is near              # within pi: untouched
+    far = np.array([-3.0, -0.1, 0.4])                           # 0.28 rad the short way
+    moved = nearest_target(x, far, periodic)
+    assert moved[0] == pytest.approx(-3.0 + 2 * np.pi) and list(moved[1:]) == [-0.1, 0.4]
+    assert far[0] == -3.0                                        # not modified in place
+    assert nearest_target(x, far + [4 * np.pi, 0, 0], periodic)[0] == pytest.approx(moved[0])
+    assert nearest_target(x, far, (False,) * 3) is far
+
+
+def test_egocentric_tasks_across_the_branch_cut_take_the_short_way():
+    """Test set 1 holds two tasks whose horizontal angle crosses +-pi (29 and 32): before the
+    short way round, the analytic Jacobian failed both (GR 98 %), driving phi the long way."""
+    from kinlearn.control import reach
+    from kinlearn.experiment.engine import run_direct
+    from kinlearn.experiment.setup import parts_of
+    from kinlearn.scenario import load_scenario
+
+    sc = load_scenario("arm7-egocentric-analytic", {"protocol.train_steps": 0,
+                                                     "protocol.test_seed": 1})
+    parts = parts_of(sc, 0)
+    tk = parts.tk
+    crossing = [i for i, t in enumerate(parts.test_tasks)
+                if abs(tk.task(t.q_start)[0] - t.x_target[0]) > np.pi]
+    assert crossing == [29, 32]
+    for i in crossing:
+        r = reach(tk, None, parts.test_controller, parts.test_tasks[i].q_start,
+                  parts.test_tasks[i])
+        assert r.reached and r.steps < 30 and r.metrics["pe"] > 95.0
+    res = run_direct(sc, 0)
+    assert res.final["gr"] == 100.0
+    assert [res.tasks[i]["gr"] for i in crossing] == [100.0, 100.0]

@@ -77,7 +77,8 @@ def build_reaching(sc: Scenario, seed: int | None = None, *, log: bool = False,
     learned = getattr(source, "source", None)   # the LearnedJacobian's LearnedSource
     machine = ProtocolMachine(sc.protocol, dt, parts.test_tasks, iter(parts.training),
                               lambda: source.n_rfs,
-                              checking_samples(learned, on_phase, n, m, sc.controller.kind))
+                              checking_samples(learned, on_phase, n, m, sc.controller.kind),
+                              periodic=tk.task_map.periodic)
     sup = b.AddNamedSystem("supervisor", Supervisor(machine=machine, n=n, m=m, dt=dt))
     q0 = sup._cmd.reset  # the machine's first command resets to the first start posture
     plant = b.AddNamedSystem("plant", KinematicPlant(lower=robot.lower, upper=robot.upper,

@@ -10,6 +10,10 @@ x*:
   x* - x_{i-1}, and the step taken, x_i - x_{i-1};
 - ``steps``: control steps taken (the step limit for a failed task).
 
+In a task space with periodic coordinates (the egocentric horizontal angle, modulo 2 pi) every
+difference of such a coordinate, step or direction to the target, is taken the short way round,
+as the controller moves (:func:`kinlearn.taskspace.nearest_target`).
+
 Choices: steps that did not move (or started on the target) have no direction and are left out
 of the AE mean; a task that never moved gets pe = 0 and ae_deg = 90 (no progress), one that
 started on its goal (0 steps) pe = 100 and ae_deg = 0. :func:`aggregate` averages all tasks,
@@ -71,8 +75,36 @@ def _path_metrics(x: FloatArray, x_target: FloatArray) -> tuple[float, float, fl
     return path, math.sqrt(net), ang, n_ang
 
 
+def _unwrapped(x: FloatArray, x_target: FloatArray,
+               mask: np.ndarray) -> tuple[FloatArray, FloatArray]:
+    """(trajectory, per-step targets) with the periodic columns' differences the short way round:
+    the trajectory unwrapped (its steps wrapped into [-pi, pi)), and for step i the target moved
+    by whole turns to within pi of x_{i-1} (row i - 1 of the targets)."""
+    xu = x.copy()
+    d = np.diff(x[:, mask], axis=0)
+    d = (d + math.pi) % (2.0 * math.pi) - math.pi
+    xu[1:, mask] = x[0, mask] + np.cumsum(d, axis=0)
+    T = np.repeat(x_target[None, :], x.shape[0] - 1, axis=0)
+    rel = T[:, mask] - xu[:-1, mask]
+    T[:, mask] -= 2.0 * math.pi * np.round(rel / (2.0 * math.pi))
+    return xu, T
+
+
+def _path_metrics_targets(x: FloatArray, T: FloatArray) -> tuple[float, float, float, int]:
+    """:func:`_path_metrics` with a target per step (row i - 1 for step i)."""
+    d = np.diff(x, axis=0)
+    t = T - x[:-1]
+    seg = np.sqrt((d * d).sum(axis=1))
+    tn = np.sqrt((t * t).sum(axis=1))
+    ok = (seg > _EPS) & (tn > _EPS)
+    c = np.clip((d[ok] * t[ok]).sum(axis=1) / (seg[ok] * tn[ok]), -1.0, 1.0)
+    net = math.sqrt(float(((x[-1] - x[0]) ** 2).sum()))
+    return float(seg.sum()), net, float(np.arccos(c).sum()), int(ok.sum())
+
+
 def task_metrics(x_traj: FloatArray, reached: bool, steps: int,
-                 x_target: FloatArray) -> dict[str, float]:
+                 x_target: FloatArray, periodic: tuple[bool, ...] | None = None,
+                 ) -> dict[str, float]:
     """Metrics of one task.
 
     Args:
@@ -80,6 +112,8 @@ def task_metrics(x_traj: FloatArray, reached: bool, steps: int,
         reached: whether the goal was reached.
         steps: control steps taken.
         x_target: target x*, shape (m,).
+        periodic: per task coordinate, whether it is an angle modulo 2 pi (a task map's
+            ``periodic``); its differences are taken the short way round. Default: none.
 
     Returns:
         ``{"gr", "pe", "ae_deg", "steps"}`` as floats.
@@ -93,7 +127,13 @@ def task_metrics(x_traj: FloatArray, reached: bool, steps: int,
     gr = 100.0 if reached else 0.0
     if x.shape[0] == 1:
         return {"gr": gr, "pe": 100.0, "ae_deg": 0.0, "steps": float(steps)}
-    path, net, ang, n_ang = _path_metrics(x, xt)
+    mask = np.asarray(periodic if periodic is not None else (), dtype=bool)
+    if mask.any():
+        if mask.shape != (x.shape[1],):
+            raise ValueError(f"periodic has {mask.shape[0]} entries for {x.shape[1]} coordinates")
+        path, net, ang, n_ang = _path_metrics_targets(*_unwrapped(x, xt, mask))
+    else:
+        path, net, ang, n_ang = _path_metrics(x, xt)
     if path < _EPS:
         return {"gr": gr, "pe": 0.0, "ae_deg": 90.0, "steps": float(steps)}
     ae = math.degrees(ang / n_ang) if n_ang else 90.0

@@ -53,6 +53,31 @@ def wrap_difference(d: FloatArray, periodic: tuple[bool, ...] | FloatArray) -> F
     return out
 
 
+def nearest_target(x: FloatArray, target: FloatArray,
+                   periodic: tuple[bool, ...] | FloatArray) -> FloatArray:
+    """``target`` with each periodic coordinate moved by a whole number of turns to within pi
+    of ``x``, so that ``target - x`` is the short way round (crossing the branch cut).
+
+    Only whole turns 2 pi k are added, and only where k != 0: a target already within pi of x
+    is returned as it is (the same object), bit for bit.
+
+    Args:
+        x: the current task position, shape (dim,).
+        target: the task target, shape (dim,); not modified.
+        periodic: per coordinate, whether it is an angle modulo 2 pi.
+    """
+    mask = np.asarray(periodic, dtype=bool)
+    if not mask.any():
+        return target
+    turns = np.round((np.asarray(target, float)[mask] - np.asarray(x, float)[mask])
+                     / (2.0 * math.pi))
+    if not turns.any():
+        return target
+    out = np.array(target, dtype=float)
+    out[mask] -= 2.0 * math.pi * turns
+    return out
+
+
 @dataclass(frozen=True)
 class Cartesian:
     """The identity: task coordinates are the point itself [m]."""

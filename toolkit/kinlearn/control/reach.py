@@ -4,7 +4,9 @@ Per step k = 0, 1, ... (plant: the kinematic integrator of DESIGN.md):
 
 1. stop if the Cartesian distance |p - p*| < goal_threshold (reached) or k = step_limit;
 2. J = jacobian(q); dx* = desired_velocity(x, x*, t = (k + 1) dt) (the speed of the profile at
-   the end of the step, so the first step already moves);
+   the end of the step, so the first step already moves); a periodic task coordinate (the
+   egocentric horizontal angle) goes the short way round: x* is moved by whole turns to within
+   pi of x (:func:`kinlearn.taskspace.nearest_target`);
 3. dq = controller.step(J, dx*, q, dt); q <- clip(q + dq dt, lower, upper);
 4. p, x of the new posture; ``on_step(q_prev, q, x_prev, x, p)``.
 """
@@ -23,6 +25,7 @@ from kinlearn.control.profile import VelocityProfile
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.learning.types import FloatArray
 from kinlearn.metrics import task_metrics
+from kinlearn.taskspace import nearest_target
 from kinlearn.tasks import Task
 
 __all__ = ["DEFAULT_PROFILE", "OnStep", "ReachResult", "reach"]
@@ -142,6 +145,7 @@ def reach(task_kin: TaskKinematics, jacobian: Callable[[FloatArray], FloatArray]
     P = np.empty((limit + 1, 3))
 
     analytic = jacobian is None
+    periodic = task_kin.task_map.periodic if any(task_kin.task_map.periodic) else None
     task_jacobian = task_kin.task_jacobian
     position, to_task = task_kin.position, task_kin.task_map.map
     if analytic:
@@ -160,7 +164,8 @@ def reach(task_kin: TaskKinematics, jacobian: Callable[[FloatArray], FloatArray]
     while not reached and k < limit:
         if not analytic:
             J = jacobian(q)  # type: ignore[misc]
-        _command(x, x_t, (k + 1) * dt, v_max, accel, dt, dx)
+        _command(x, x_t if periodic is None else nearest_target(x, x_t, periodic),
+                 (k + 1) * dt, v_max, accel, dt, dx)
         dq = step(J, dx, q, dt)
         q_new = np.empty(n)
         _integrate(q, dq, dt, lower, upper, q_new)
@@ -178,4 +183,4 @@ def reach(task_kin: TaskKinematics, jacobian: Callable[[FloatArray], FloatArray]
     X = X[: k + 1]
     return ReachResult(q=Q[: k + 1], x=X, p=P[: k + 1], reached=bool(reached), steps=k,
                        distance=math.sqrt(_dist2(p, p_t)),
-                       metrics=task_metrics(X, bool(reached), k, x_t))
+                       metrics=task_metrics(X, bool(reached), k, x_t, periodic))

@@ -60,7 +60,8 @@ def run_direct(sc: Scenario, seed: int,
     machine = ProtocolMachine(sc.protocol, dt, parts.test_tasks, iter(parts.training),
                               lambda: source.n_rfs,
                               checking_samples(source, on_phase, robot.n_joints, tk.dim,
-                                               sc.controller.kind))
+                                               sc.controller.kind),
+                              periodic=tk.task_map.periodic)
     steppers = {c: c.reach_stepper(profile, dt, lower, upper)   # SVD: one compiled call
                 for c in {id(ctrl): ctrl, id(test_ctrl): test_ctrl}.values()
                 if hasattr(c, "reach_stepper")}

@@ -17,14 +17,17 @@ dir_err_deg (the direction error of its inverse there, kinlearn.jacobian_metrics
 pe and ae_deg, measured in the controller's task space, pe_cart and ae_cart_deg are the same
 metrics of the hand's Cartesian path p_0..p_k to the target point [m]: in the Cartesian task
 space they equal pe and ae_deg; in another one (egocentric: angles [rad] and a distance [m] in
-one vector) they put runs of different task spaces on one scale.
+one vector) they put runs of different task spaces on one scale. A task space's periodic
+coordinate (the egocentric horizontal angle) is taken the short way round: each command's
+target is moved by whole turns to within pi of the arm's position
+(:func:`kinlearn.taskspace.nearest_target`), and the metrics wrap its differences.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -33,6 +36,7 @@ from kinlearn.jacobian_metrics import direction_error_deg
 from kinlearn.learning.types import FloatArray
 from kinlearn.metrics import aggregate, task_metrics
 from kinlearn.scenario import ProtocolConfig
+from kinlearn.taskspace import nearest_target
 from kinlearn.tasks import Task
 
 
@@ -82,12 +86,16 @@ class ProtocolMachine:
         training: an endless iterator of training tasks.
         n_rfs: callable giving the learner's current number of receptive fields.
         on_phase: called with each finished curve row (progress reporting).
+        periodic: per task coordinate, whether it is an angle modulo 2 pi (the task map's
+            ``periodic``): targets and metrics take it the short way round. Default: none.
     """
 
     def __init__(self, cfg: ProtocolConfig, dt: float, test_tasks: Sequence[Task],
                  training: Iterator[Task], n_rfs: Callable[[], int],
-                 on_phase: Callable[[dict[str, Any]], None] | None = None) -> None:
+                 on_phase: Callable[[dict[str, Any]], None] | None = None,
+                 periodic: tuple[bool, ...] | None = None) -> None:
         self.cfg, self.dt = cfg, dt
+        self.periodic = tuple(bool(b) for b in periodic) if periodic and any(periodic) else None
         self.test_tasks = list(test_tasks)
         self.training = training
         self.n_rfs = n_rfs
@@ -121,8 +129,14 @@ class ProtocolMachine:
                 J_true: FloatArray) -> Command:
         """Account for the state reached by the last command and return the next one."""
         if self.mode == "train":
-            return self._observe_train(q, p, x)
-        return self._observe_test(q, p, x, J_used, J_true)
+            cmd = self._observe_train(q, p, x)
+        else:
+            cmd = self._observe_test(q, p, x, J_used, J_true)
+        if self.periodic is not None and cmd.reset is None:
+            target = nearest_target(x, cmd.target, self.periodic)
+            if target is not cmd.target:
+                cmd = replace(cmd, target=target)
+        return cmd
 
     # -- training -------------------------------------------------------------------------
     def _observe_train(self, q: FloatArray, p: FloatArray, x: FloatArray) -> Command:
@@ -187,7 +201,8 @@ class ProtocolMachine:
         reached = bool(_norm(p - task.p_target) < cfg.goal_threshold)
         if not reached and self._steps < cfg.step_limit:
             return Command(task.x_target, (self._steps + 1) * self.dt, False)
-        metrics = task_metrics(np.array(self._xs), reached, self._steps, task.x_target)
+        metrics = task_metrics(np.array(self._xs), reached, self._steps, task.x_target,
+                               self.periodic)
         hand = task_metrics(np.array(self._ps), reached, self._steps, task.p_target)
         metrics["pe_cart"], metrics["ae_cart_deg"] = hand["pe"], hand["ae_deg"]
         self._results.append(metrics)
