@@ -33,33 +33,42 @@ class LwprRegressor:
         self.model = LwprModel(spec.n_in, spec.n_out, params, centered=True, input_range=box)
 
     def learn_one(self, x: FloatArray, y: FloatArray) -> None:
-        """Update with one input/output pair."""
-        z = self.norm.inputs(np.asarray(x, dtype=np.float64).reshape(-1))
-        yn = self.norm.outputs(np.asarray(y, dtype=np.float64).reshape(-1))
+        """Update with one input/output pair.
+
+        Raises:
+            ValueError: x or y of another size, or non-finite (the model is unchanged).
+        """
+        x, y = self.spec.check_sample(x, y, "the LWPR regressor")
+        z = self.norm.inputs(x)
+        yn = self.norm.outputs(y)
         self.model.update(z, z, yn)
 
     def learn_many(self, X: FloatArray, Y: FloatArray) -> None:
-        """Update with the rows of X (N, n_in) and Y (N, n_out), in order."""
-        Z = np.ascontiguousarray(self.norm.inputs(np.asarray(X, dtype=np.float64)))
-        Yn = np.ascontiguousarray(self.norm.outputs(
-            np.asarray(Y, dtype=np.float64).reshape(Z.shape[0], -1)))
+        """Update with the rows of X (N, n_in) and Y (N, n_out), in order.
+
+        Raises:
+            ValueError: other shapes or a non-finite value; checked before any row is learned.
+        """
+        X, Y = self.spec.check_batch(X, Y, "the LWPR regressor")
+        Z = np.ascontiguousarray(self.norm.inputs(X))
+        Yn = np.ascontiguousarray(self.norm.outputs(Y))
         self.model.update_many(Z, Z, Yn)
 
     def predict_one(self, x: FloatArray) -> FloatArray:
         """Prediction at x, shape (n_out,)."""
-        z = self.norm.inputs(np.asarray(x, dtype=np.float64).reshape(-1))
+        z = self.norm.inputs(self.spec.check_input(x, "the LWPR regressor"))
         return self.norm.denormalize_outputs(self.model.predict(z, z)[:, 0].copy())
 
     def predict_conf(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Prediction and confidence bound at x (inf without support), each (n_out,)."""
-        z = self.norm.inputs(np.asarray(x, dtype=np.float64).reshape(-1))
+        z = self.norm.inputs(self.spec.check_input(x, "the LWPR regressor"))
         out = self.model.predict(z, z, with_conf=True)
         return (self.norm.denormalize_outputs(out[:, 0].copy()),
                 self.norm.denormalize_outputs(out[:, 1].copy()))
 
     def gradient(self, x: FloatArray) -> FloatArray:
         """D prediction / dx at x, shape (n_out, n_in)."""
-        z = self.norm.inputs(np.asarray(x, dtype=np.float64).reshape(-1))
+        z = self.norm.inputs(self.spec.check_input(x, "the LWPR regressor"))
         return self.norm.denormalize_jacobian(self.model.jacobian(z)[1])
 
     @property

@@ -48,7 +48,7 @@ class RbfnRegressor:
         self._val_buf = np.zeros((2, R))
 
     def _normalized(self, x: FloatArray) -> FloatArray:
-        return (np.asarray(x, dtype=np.float64).reshape(-1) - self._lower) * self._inv_range
+        return (self.spec.check_input(x, "the RBFN regressor") - self._lower) * self._inv_range
 
     def _regressors(self, xn: FloatArray, idx: np.ndarray) -> FloatArray:
         """u_r of the neurons idx, shape (len(idx), d)."""
@@ -71,10 +71,14 @@ class RbfnRegressor:
         return idx, phi
 
     def learn_one(self, x: FloatArray, y: FloatArray) -> None:
-        """Update the active neurons with one pair (x, y)."""
+        """Update the active neurons with one pair (x, y).
+
+        Raises:
+            ValueError: x or y of another size, or non-finite (the model is unchanged).
+        """
         p = self.params
+        x, y = self.spec.check_sample(x, y, "the RBFN regressor")
         xn = self._normalized(x)
-        y = np.atleast_1d(np.asarray(y, dtype=np.float64)).reshape(-1)
         idx, phi = self._active_set(xn)
         if idx.size == 0:
             return

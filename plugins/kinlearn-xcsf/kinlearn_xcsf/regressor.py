@@ -27,20 +27,20 @@ class XcsfRegressor:
         self._u = np.ones(n + 1)
 
     def _xu(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
-        xn = (np.asarray(x, dtype=np.float64).reshape(-1) - self._lo) * self._scale
+        xn = (self.spec.check_input(x, "the XCSF regressor") - self._lo) * self._scale
         u = self._u.copy()
         u[:-1] = xn
         return xn, u
 
     def learn_one(self, x: FloatArray, y: FloatArray) -> None:
-        """One XCSF iteration on (x, y)."""
+        """One XCSF iteration on (x, y).
+
+        Raises:
+            ValueError: x or y of another size, or non-finite (the model is unchanged).
+        """
+        x, y = self.spec.check_sample(x, y, "the XCSF regressor")
         xn, u = self._xu(x)
-        y = np.ascontiguousarray(np.asarray(y, dtype=np.float64).reshape(-1))
-        if y.shape[0] != self.spec.n_out:
-            raise ValueError(f"y has {y.shape[0]} entries, expected {self.spec.n_out}")
-        if not (np.isfinite(xn).all() and np.isfinite(y).all()):
-            raise ValueError("non-finite sample rejected by the XCSF regressor")
-        self.core.learn(xn, u, y)
+        self.core.learn(xn, u, np.ascontiguousarray(y))
 
     def learn_predict_one(self, x: FloatArray, y: FloatArray) -> FloatArray:
         """Learn (x, y); return the prediction for x made before the update (n_out,).
@@ -58,7 +58,12 @@ class XcsfRegressor:
 
     def predict_many(self, X: FloatArray) -> FloatArray:
         """Predictions at the rows of X, shape (N, n_out)."""
-        X = np.asarray(X, dtype=np.float64).reshape(-1, self.spec.n_in)
+        X = np.asarray(X, dtype=np.float64)
+        if X.ndim == 1 and self.spec.n_in == 1:
+            X = X.reshape(-1, 1)
+        if X.ndim != 2 or X.shape[1] != self.spec.n_in:
+            raise ValueError(f"the XCSF regressor: X has shape {X.shape}, expected "
+                             f"(N, {self.spec.n_in})")
         xn = (X - self._lo) * self._scale
         U = np.hstack([xn, np.ones((X.shape[0], 1))])
         return self.core.predict_many(xn, U)

@@ -17,8 +17,8 @@ class LinearParams:
     Attributes:
         delta: initial gain P0 = delta * I [dimensionless]; thesis 1000.
         forgetting: RLS forgetting factor lambda in (0, 1]; thesis 1 (none) or 0.6.
-        trace_max: upper bound of trace(P) against wind-up under forgetting; 0 disables it.
-            Default: delta * n, the trace of P0.
+        trace_max: upper bound of trace(P) against wind-up under forgetting; 0 disables it,
+            -1 (the default) means delta * n, the trace of P0.
         eig_max: upper bound of every eigenvalue of P under forgetting (lambda < 1); 0 disables
             it. The trace bound alone lets P grow in single directions (docs/results/linear.md
             found 100 to track best at lambda 0.6).
@@ -37,6 +37,13 @@ class LinearParams:
             raise ValueError(f"forgetting must lie in (0, 1], got {self.forgetting}")
         if self.delta <= 0:
             raise ValueError(f"delta must be positive, got {self.delta}")
+        if not (self.trace_max >= 0 or self.trace_max == -1):
+            raise ValueError(f"trace_max must be >= 0 (0: off) or -1 (delta * n), got "
+                             f"{self.trace_max}")
+        if self.eig_max < 0:
+            raise ValueError(f"eig_max must be >= 0 (0: off), got {self.eig_max}")
+        if self.min_excitation < 0:
+            raise ValueError(f"min_excitation must be >= 0 [rad/s], got {self.min_excitation}")
 
 
 class LinearJacobian:
@@ -99,19 +106,30 @@ class LinearRegressor:
     """Global linear RLS regressor y ~= beta^T [x; 1]."""
 
     def __init__(self, spec: RegressionSpec, params: LinearParams) -> None:
+        self.spec = spec
         self.params = params
         self.beta = np.zeros((spec.n_in + 1, spec.n_out))
         self.P = np.eye(spec.n_in + 1) * params.delta
 
     def learn_one(self, x: FloatArray, y: FloatArray) -> None:
-        """One RLS step."""
-        u = np.append(np.asarray(x, float), 1.0)
-        rls_update(self.beta, self.P, u, np.atleast_1d(np.asarray(y, float)),
-                   forgetting=self.params.forgetting)
+        """One RLS step.
+
+        Raises:
+            ValueError: x or y of another size, non-finite, or so large that the update
+                overflows; the model is unchanged.
+        """
+        x, y = self.spec.check_sample(x, y, "the linear regressor")
+        beta0, P0 = self.beta.copy(), self.P.copy()
+        rls_update(self.beta, self.P, np.append(x, 1.0), y, forgetting=self.params.forgetting)
+        total = float(self.beta.sum()) + float(self.P.sum())
+        if total - total != 0.0:  # an inf or NaN anywhere
+            self.beta, self.P = beta0, P0
+            raise ValueError("the linear regressor: the sample overflows the RLS update; "
+                             "rejected, the model is unchanged")
 
     def predict_one(self, x: FloatArray) -> FloatArray:
         """beta^T [x; 1]."""
-        return np.append(np.asarray(x, float), 1.0) @ self.beta
+        return np.append(self.spec.check_input(x, "the linear regressor"), 1.0) @ self.beta
 
     @property
     def n_rfs(self) -> int:

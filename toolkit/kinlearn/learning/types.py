@@ -126,6 +126,58 @@ class RegressionSpec:
         object.__setattr__(self, "lower", lo)
         object.__setattr__(self, "upper", hi)
 
+    def check_input(self, x: FloatArray, owner: str = "regressor") -> FloatArray:
+        """``x`` as a float64 vector of n_in entries (a query; NaN is passed on).
+
+        Raises:
+            ValueError: another number of entries.
+        """
+        v = np.asarray(x, dtype=np.float64).reshape(-1)
+        if v.shape[0] != self.n_in:
+            raise ValueError(f"{owner}: x has {v.shape[0]} entries, expected n_in = {self.n_in}")
+        return v
+
+    def check_sample(self, x: FloatArray, y: FloatArray,
+                     owner: str = "regressor") -> tuple[FloatArray, FloatArray]:
+        """``(x, y)`` as float64 vectors of n_in and n_out entries, both finite.
+
+        A regressor calls it before it changes anything, so that a rejected sample leaves
+        the model as it was.
+
+        Raises:
+            ValueError: another number of entries, or a non-finite value.
+        """
+        v = self.check_input(x, owner)
+        w = np.asarray(y, dtype=np.float64).reshape(-1)
+        if w.shape[0] != self.n_out:
+            raise ValueError(f"{owner}: y has {w.shape[0]} entries, expected n_out = {self.n_out}")
+        if not (np.isfinite(v).all() and np.isfinite(w).all()):
+            raise ValueError(f"{owner}: non-finite sample rejected (x = {v}, y = {w})")
+        return v, w
+
+    def check_batch(self, X: FloatArray, Y: FloatArray,
+                    owner: str = "regressor") -> tuple[FloatArray, FloatArray]:
+        """``(X, Y)`` as C-ordered float64 arrays (N, n_in) and (N, n_out), all finite; every
+        row is checked before the first is learned.
+
+        Raises:
+            ValueError: other shapes, or a non-finite value (its row is named).
+        """
+        A = np.ascontiguousarray(X, dtype=np.float64)
+        B = np.ascontiguousarray(Y, dtype=np.float64)
+        if A.ndim == 1 and self.n_in == 1:
+            A = A.reshape(-1, 1)
+        if B.ndim == 1 and self.n_out == 1:
+            B = B.reshape(-1, 1)
+        if A.ndim != 2 or A.shape[1] != self.n_in or B.shape != (A.shape[0], self.n_out):
+            raise ValueError(f"{owner}: X has shape {A.shape} and Y {B.shape}, expected "
+                             f"(N, {self.n_in}) and (N, {self.n_out})")
+        bad = ~(np.isfinite(A).all(axis=1) & np.isfinite(B).all(axis=1))
+        if bad.any():
+            raise ValueError(f"{owner}: non-finite sample in row {int(np.argmax(bad))} rejected; "
+                             "nothing was learned")
+        return A, B
+
 
 @runtime_checkable
 class JacobianLearner(Protocol):

@@ -251,6 +251,20 @@ def iter_checks(plugin: LearnerPlugin, config: KitConfig | None = None) -> Itera
         err = float(np.max(np.abs(pred[:, 0] - (0.5 * xs + 0.2))))
         if not err < 0.05:
             _fail(f"{name}: regressor misses the line y = 0.5x + 0.2 by {err:.3g} (> 0.05)")
+        bad = {"x = NaN": (np.array([np.nan]), np.array([0.2])),
+               "y = inf": (np.array([0.1]), np.array([np.inf])),
+               "x of 2 entries (n_in 1)": (np.array([0.1, 0.2]), np.array([0.2])),
+               "y of 2 entries (n_out 1)": (np.array([0.1]), np.array([0.2, 0.3]))}
+        for what, (x, y) in bad.items():
+            try:
+                reg.learn_one(x, y)
+            except ValueError:
+                pass
+            else:
+                _fail(f"{name}: the regressor accepted a sample with {what}; expected ValueError")
+            again = np.array([np.asarray(reg.predict_one(np.array([x]))).reshape(-1) for x in xs])
+            if not np.array_equal(again, pred):
+                _fail(f"{name}: a rejected regressor sample ({what}) changed its predictions")
 
     yield Check(f"{name}-shapes", shapes)
     yield Check(f"{name}-constant-jacobian", constant)
