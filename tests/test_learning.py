@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from kinlearn.errors import ConfigError, ModelFileError, PluginLoadError, UnknownNameError
 from kinlearn.learners.linear import plugin as linear_plugin
-from kinlearn.learning import LearnerSpec, Sample, create, discover, load, save
+from kinlearn.learning import LearnerSpec, Sample, create, discover, load, read_header, save
 from kinlearn.learning.registry import load_entry_points
 from kinlearn.testing import learner_checks
 
@@ -97,6 +97,35 @@ def test_corrupt_truncated_and_foreign_files_get_clear_errors(tmp_path):
         load(tmp_path / "foreign.npz")
     with pytest.raises(ModelFileError, match="no such model file"):
         load(tmp_path / "missing.npz")
+
+
+def test_damaged_bytes_anywhere_in_a_model_file_give_a_model_file_error(tmp_path):
+    """Flipped bytes in the compressed data make zlib fail (zlib.error, not an OSError)."""
+    path = tmp_path / "m.npz"
+    save(_trained(), path)
+    data = path.read_bytes()
+    outcomes = set()
+    for offset in range(0, len(data) - 8, max(1, len(data) // 97)):
+        bad = bytearray(data)
+        bad[offset:offset + 8] = bytes(b ^ 0x5A for b in bad[offset:offset + 8])
+        (tmp_path / "bad.npz").write_bytes(bytes(bad))
+        try:
+            load(tmp_path / "bad.npz")
+            outcomes.add("loaded")
+        except ModelFileError as exc:
+            assert "bad.npz" in str(exc)
+            outcomes.add(type(exc.__cause__).__name__ if exc.__cause__ else "ModelFileError")
+    assert "error" in outcomes, outcomes          # zlib.error reached, reported as ModelFileError
+
+
+def test_a_model_saved_with_another_state_layout_is_refused(tmp_path):
+    learner = _trained()
+    assert learner.state_version == 1
+    learner.state_version = 2                     # as if saved by a plugin with a new layout
+    save(learner, tmp_path / "v2.npz")
+    assert read_header(tmp_path / "v2.npz")["state_version"] == 2
+    with pytest.raises(ModelFileError, match="state layout 2 .* reads layout 1"):
+        load(tmp_path / "v2.npz")
 
 
 def test_object_arrays_are_never_pickled(tmp_path):

@@ -31,6 +31,7 @@ class Learner:
         spec: the learning problem.
         params: the validated params dataclass instance.
         local: whether the plugin declared itself a local learner.
+        state_version: the plugin's ``state_version`` (saved with a model, checked on load).
     """
 
     impl: JacobianLearner
@@ -39,6 +40,7 @@ class Learner:
     spec: LearnerSpec
     params: Any
     local: bool = True
+    state_version: int = 1
 
     def check(self, sample: Sample) -> None:
         """Raise ValueError unless the sample fits the spec and is finite."""

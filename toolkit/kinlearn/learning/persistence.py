@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import os
 import tempfile
-import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -48,8 +47,8 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        os.chmod(tmp, 0o666 & ~current_umask())
-        with os.fdopen(fd, "wb") as fh:
+        with os.fdopen(fd, "wb") as fh:   # owns fd from here on: closed whatever follows
+            os.chmod(tmp, 0o666 & ~current_umask())
             fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
@@ -66,6 +65,7 @@ def header_of(learner: Learner) -> dict[str, Any]:
         "format": FORMAT,
         "plugin": learner.name,
         "version": learner.version,
+        "state_version": learner.state_version,
         "params": params_to_dict(learner.params),
         "spec": {
             "n_joints": spec.n_joints,
@@ -124,7 +124,8 @@ def _read(path: str | os.PathLike[str]) -> tuple[dict[str, Any], dict[str, np.nd
             arrays = {k: npz[k] for k in npz.files if k != HEADER_KEY}
     except ModelFileError:
         raise
-    except (zipfile.BadZipFile, OSError, EOFError, ValueError) as exc:
+    except Exception as exc:  # noqa: BLE001 - damaged bytes surface as zipfile.BadZipFile,
+        # zlib.error, NotImplementedError ("strong encryption" flag), RuntimeError, OSError ...
         raise ModelFileError(f"{path}: corrupt or truncated model file ({exc})") from exc
     try:
         header = json.loads(raw.decode())
@@ -139,7 +140,8 @@ def _read(path: str | os.PathLike[str]) -> tuple[dict[str, Any], dict[str, np.nd
         if key not in header:
             raise ModelFileError(f"{path}: header lacks the field {key!r}")
     for key, kind, what in (("plugin", str, "a plugin name"), ("params", dict, "a mapping"),
-                            ("spec", dict, "a mapping"), ("extra", dict, "a mapping")):
+                            ("spec", dict, "a mapping"), ("extra", dict, "a mapping"),
+                            ("state_version", int, "a whole number")):
         if key in header and not isinstance(header[key], kind):
             raise ModelFileError(f"{path}: header field {key!r} is {header[key]!r}, expected "
                                  f"{what}")
@@ -167,6 +169,12 @@ def load(path: str | os.PathLike[str]) -> Learner:
     except ConfigError as exc:
         raise ModelFileError(f"{path}: its header's params do not fit plugin "
                              f"{header['plugin']!r}: {exc}") from exc
+    saved = header.get("state_version", 1)    # files written before it was recorded: 1
+    if saved != learner.state_version:
+        raise ModelFileError(f"{path}: saved with state layout {saved} of plugin "
+                             f"{header['plugin']!r} (version {header.get('version')}); the "
+                             f"installed version {learner.version} reads layout "
+                             f"{learner.state_version}")
     try:
         learner.set_state(arrays)
     except (KeyError, ValueError, IndexError) as exc:

@@ -22,7 +22,8 @@ class LearnerPlugin:
         create: ``(spec: LearnerSpec, params) -> JacobianLearner``.
         create_regressor: optional ``(spec: RegressionSpec, params) -> Regressor``.
         local: True for local learners (RBFs, classifiers); False for global models.
-        state_version: bumped when ``get_state`` changes its layout.
+        state_version: bumped when ``get_state`` changes its layout; saved with every model,
+            and a model saved with another layout is refused on load (``ModelFileError``).
     """
 
     name: str

@@ -116,7 +116,7 @@ def create(name: str, spec: LearnerSpec, /, **params: Any) -> Learner:
         raise plugin_failed(f"learner {name!r} ({info.distribution} {info.version})", "create()",
                             exc) from exc
     return Learner(impl=impl, name=name, version=info.version, spec=spec, params=p,
-                   local=info.plugin.local)
+                   local=info.plugin.local, state_version=info.plugin.state_version)
 
 
 def create_regressor(name: str, spec: RegressionSpec, /, **params: Any) -> Regressor:

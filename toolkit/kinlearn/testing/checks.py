@@ -67,7 +67,8 @@ def _fail(msg: str) -> None:
 def _new(plugin: LearnerPlugin, spec: LearnerSpec, cfg: KitConfig) -> Learner:
     params = build_params(plugin.params, cfg.params, owner=f"learner {plugin.name!r}")
     return Learner(impl=plugin.create(spec, params), name=plugin.name, version="kit",
-                   spec=spec, params=params, local=plugin.local)
+                   spec=spec, params=params, local=plugin.local,
+                   state_version=plugin.state_version)
 
 
 def _planar2() -> tuple[Any, LearnerSpec]:
