@@ -105,6 +105,17 @@ def test_demo_reports_the_settings_it_ran(tmp_path, capsys):
     assert [r["seed"] for r in summary["runs"]] == [7]
 
 
+def test_demo_runs_on_the_engine_it_is_given(tmp_path, capsys):
+    import yaml
+
+    assert main(["demo", "--runs", "1", "--engine", "drake", "--out", str(tmp_path),
+                 "--set", "protocol.train_steps=50", "--set", "protocol.test_every=50",
+                 "--set", "protocol.test_tasks=3", "--no-progress"]) == 0
+    for name in ("arm7-cartesian-analytic", "arm7-cartesian-linear", "arm7-cartesian-rbfn"):
+        resolved = yaml.safe_load((tmp_path / name / "scenario.yaml").read_text())
+        assert resolved["engine"] == "drake", name
+
+
 def test_scenarios_command_lists_the_shipped_scenarios(capsys):
     assert main(["scenarios"]) == 0
     out = capsys.readouterr().out

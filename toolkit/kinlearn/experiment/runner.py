@@ -394,14 +394,19 @@ def demo_command(args: argparse.Namespace) -> int:
             overrides["runs"] = args.runs
         if args.seed is not None:
             overrides["seed"] = args.seed
+        if getattr(args, "engine", None):
+            overrides["engine"] = args.engine
         sc = load_scenario(name, overrides)
         if sc.learner.name != "analytic" and sc.learner.name not in installed:
             print(f"demo: skipping {name}: learner {sc.learner.name!r} is not installed",
                   file=sys.stderr)
             continue
         workers = args.workers if args.workers is not None else min(2, os.cpu_count() or 1)
-        summary = run_scenario(sc, base / name, workers=workers,
-                               progress=not args.no_progress)
+        try:
+            summary = run_scenario(sc, base / name, workers=workers,
+                                   progress=not args.no_progress, backend=args.backend)
+        except KeyboardInterrupt:
+            return 130
         rows.append((name, summary))
     if sc is None:
         return 0
