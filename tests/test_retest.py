@@ -33,6 +33,19 @@ def test_retest_on_the_protocol_test_set_reproduces_the_final_metrics(linear_res
             assert row[k] == pytest.approx(run["final"][k], rel=1e-12, abs=1e-12)
 
 
+def test_retest_defaults_to_the_folders_own_test_set(tmp_path, capsys):
+    out = tmp_path / "seed5"
+    assert main(["run", "arm7-cartesian-linear", "--runs", "1", "--out", str(out), *FAST,
+                 "--set", "protocol.test_seed=5"]) == 0
+    final = json.loads((out / "summary.json").read_text())["runs"][0]["final"]
+    report = retest(out)
+    assert list(report["median_by_test_seed"]) == [5]
+    assert report["rows"][0]["ae_deg"] == pytest.approx(final["ae_deg"], rel=1e-12)
+    capsys.readouterr()
+    assert main(["retest", str(out), "--no-progress"]) == 0
+    assert capsys.readouterr().out.splitlines()[1].split()[0] == "5"
+
+
 def test_per_task_metrics_are_the_tasks_whose_means_the_row_holds(linear_results, tmp_path):
     out = tmp_path / "rt.json"
     assert main(["retest", str(linear_results), "--run", "0", "--per-task", "--json",

@@ -102,7 +102,7 @@ def _cmd_retest(args: argparse.Namespace) -> int:
     from kinlearn.experiment.results import write_json
     from kinlearn.experiment.retest import retest
 
-    report = retest(args.results, args.test_seed or [424242], runs=args.run,
+    report = retest(args.results, args.test_seed or None, runs=args.run,
                     overrides=parse_overrides(args.set),
                     learner_params=parse_overrides(args.learner_set),
                     progress=not args.no_progress, per_task=args.per_task)
@@ -230,7 +230,7 @@ def build_parser() -> argparse.ArgumentParser:
                        formatter_class=_Formatter)
     p.add_argument("results", help="results folder written by `kinlearn run`")
     p.add_argument("--test-seed", type=_seed, action="append",
-                   help="seed of a test set (repeatable; default: 424242, the protocol's)")
+                   help="seed of a test set (repeatable; default: the folder's protocol.test_seed)")
     p.add_argument("--run", type=_seed, action="append",
                    help="run index (repeatable; default: the runs of the folder's summary.json)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",

@@ -61,7 +61,7 @@ def with_params(model: Path, params: dict[str, Any], out: Path) -> Path:
     return out
 
 
-def retest(results: str | Path, test_seeds: Sequence[int], *,
+def retest(results: str | Path, test_seeds: Sequence[int] | None = None, *,
            runs: Sequence[int] | None = None,
            overrides: dict[str, Any] | None = None,
            learner_params: dict[str, Any] | None = None,
@@ -70,7 +70,8 @@ def retest(results: str | Path, test_seeds: Sequence[int], *,
 
     Args:
         results: a results folder of ``kinlearn run``.
-        test_seeds: seeds of the test sets (``protocol.test_seed``).
+        test_seeds: seeds of the test sets (``protocol.test_seed``); default: the folder's own
+            (which reproduces its summary.json).
         runs: run indices to retest (default: the runs of the folder's summary.json, as
             ``kinlearn run --runs N`` summarized them; all with a saved model for a folder
             without one or with an older summary).
@@ -103,7 +104,9 @@ def retest(results: str | Path, test_seeds: Sequence[int], *,
                           "tests the arm scenarios' saved models on other test sets, this is "
                           "not one of them", source=str(scenario_file), field="experiment",
                           value=raw["experiment"], expected="an arm scenario's results folder")
-    load_scenario(str(scenario_file))   # a broken scenario.yaml is reported as such
+    own = load_scenario(str(scenario_file))   # a broken scenario.yaml is reported as such
+    if not test_seeds:
+        test_seeds = [own.protocol.test_seed]
     models = saved_models(folder)
     if runs is None and (folder / "summary.json").is_file():
         runs = summarized_runs(read_summary(folder))  # None for an older summary
