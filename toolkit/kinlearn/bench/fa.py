@@ -190,6 +190,8 @@ def figure_curves(path: str, fn_label: str, result: dict[str, Any], target: floa
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from kinlearn.experiment.report import save_figure
+
     labels = list(result["variants"])
     ncols = min(len(labels), 2 if len(labels) == 4 else 3)
     nrows = -(-len(labels) // ncols)
@@ -224,7 +226,7 @@ def figure_curves(path: str, fn_label: str, result: dict[str, Any], target: floa
         row[0].set_ylabel("prediction error, #RFs")
     axes[0][0].legend(loc="lower left", fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120, bbox=None)
     plt.close(fig)
 
 
@@ -260,6 +262,8 @@ def figure_cross2d(path: str, grid: int, G: np.ndarray, g: np.ndarray, pred: np.
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from kinlearn.experiment.report import save_figure
+
     xs = G[:, 0].reshape(grid, grid)
     ys = G[:, 1].reshape(grid, grid)
     fig, axes = plt.subplots(1, 3, figsize=(13, 4))
@@ -271,7 +275,7 @@ def figure_cross2d(path: str, grid: int, G: np.ndarray, g: np.ndarray, pred: np.
         ax.set_aspect("equal")
     fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110, bbox=None)
     plt.close(fig)
 
 

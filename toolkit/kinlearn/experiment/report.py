@@ -34,10 +34,15 @@ def curve_panels(curves: list[dict[str, np.ndarray]]) -> list[str]:
     return keys
 
 
-def _save(fig, path: Path) -> None:  # noqa: ANN001 - a matplotlib Figure
+def save_figure(fig, path: Path, dpi: int = 110,  # noqa: ANN001 - a matplotlib Figure
+                bbox: str | None = "tight") -> None:
+    """Write ``fig`` as a PNG atomically (rendered in memory, then written and renamed)."""
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches=bbox)
     atomic_write_bytes(path, buf.getvalue())
+
+
+_save = save_figure
 
 
 def make_figures(out: Path) -> list[Path]:

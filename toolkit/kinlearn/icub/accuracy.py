@@ -193,8 +193,9 @@ def main(argv: list[str] | None = None) -> None:
     args = ap.parse_args(argv)
     text = json.dumps(measure(args.postures, args.probes, args.seed), indent=1)
     if args.json:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(text + "\n", encoding="utf-8")
+        from kinlearn.learning.persistence import atomic_write_bytes
+
+        atomic_write_bytes(args.json, (text + "\n").encode("utf-8"))
     print(text)
 
 

@@ -7,18 +7,11 @@ from __future__ import annotations
 
 import argparse
 import csv
-import io
 from pathlib import Path
 
 import numpy as np
 
-from kinlearn.learning.persistence import atomic_write_bytes
-
-
-def _save(fig, path: Path) -> None:  # noqa: ANN001 - a matplotlib Figure
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
-    atomic_write_bytes(path, buf.getvalue())
+from kinlearn.experiment.report import save_figure as _save
 
 
 def read_curve(path: Path) -> dict[str, np.ndarray]:
