@@ -122,6 +122,15 @@ class RFStore:
         if count.shape != (self.n_out,) or (count < 0).any() or (count > used).any():
             raise ValueError(f"LWPR state entry 'count' = {count} does not fit {used} slots "
                              f"of {self.n_out} outputs")
+        n_pruned = np.asarray(state["n_pruned"], dtype=np.int64).reshape(-1)
+        if n_pruned.shape != (self.n_out,) or (n_pruned < 0).any():
+            raise ValueError(f"LWPR state entry 'n_pruned' = {n_pruned}, expected "
+                             f"{self.n_out} counts >= 0")
+        stats = np.asarray(state["stats"], dtype=np.float64)
+        if stats.size != 3 * self.n_in:
+            raise ValueError(f"LWPR state entry 'stats' has {stats.size} values, expected "
+                             f"3 x {self.n_in}")
+        # everything is checked: from here on nothing can fail halfway
         self._allocate(max(used, 1))
         for name in ARRAYS:
             _slots(getattr(self, name), name)[:, :used] = np.asarray(state[name], dtype=np.float64)
@@ -129,5 +138,5 @@ class RFStore:
         self.scal[:, :, SLOPE_OK] = 0.0
         self.count = count.copy()
         self.max_count = int(count.max(initial=0))
-        self.n_pruned = np.asarray(state["n_pruned"], dtype=np.int64).reshape(self.n_out).copy()
-        self.stats = np.asarray(state["stats"], dtype=np.float64).reshape(3, self.n_in).copy()
+        self.n_pruned = n_pruned.copy()
+        self.stats = stats.reshape(3, self.n_in).copy()

@@ -77,3 +77,23 @@ def test_a_non_finite_state_is_refused_and_the_model_kept(planar2_samples):
         a.set_state(bad)
     for k, v in a.get_state().items():
         np.testing.assert_array_equal(v, good[k])
+
+
+@pytest.mark.parametrize("key, value, match", [
+    ("n_pruned", np.zeros(2, dtype=np.int64), "n_pruned"),
+    ("stats", np.zeros(5), "stats"),
+])
+def test_a_state_with_bad_counters_is_refused_before_anything_is_restored(
+        planar2_samples, key, value, match):
+    robot, samples = planar2_samples
+    a = LwprJacobian(robot.spec(3, 0), LwprParams())
+    a.learn_many(samples[:300])
+    b = LwprJacobian(robot.spec(3, 0), LwprParams())
+    b.learn_many(samples[:50])
+    before = b.get_state()
+    bad = {k: np.array(v, copy=True) for k, v in a.get_state().items()}
+    bad[key] = value
+    with pytest.raises(ValueError, match=match):
+        b.set_state(bad)
+    for k, v in b.get_state().items():
+        np.testing.assert_array_equal(v, before[k], err_msg=k)

@@ -149,14 +149,26 @@ class XcsfCore:
         return state
 
     def set_state(self, state: dict[str, FloatArray]) -> None:
-        """Restore :meth:`get_state` (derived shapes are recomputed identically)."""
+        """Restore :meth:`get_state` (derived shapes are recomputed identically).
+
+        Raises:
+            ValueError: a missing or ill-formed entry; checked before anything is restored,
+                so the learner is unchanged then.
+        """
+        for key in ("rng", "condensing"):
+            if key not in state:
+                raise ValueError(f"state lacks the entry {key!r}")
         rng = np.asarray(state["rng"], dtype=np.uint64)
         if rng.shape != (4,):
             raise ValueError(f"state entry 'rng' has shape {rng.shape}, expected (4,)")
+        condensing = np.asarray(state["condensing"], dtype=float)
+        if condensing.shape != () or float(condensing) not in (0.0, 1.0):
+            raise ValueError(f"state entry 'condensing' is {state['condensing']!r}, expected "
+                             "0 or 1")
         load_state(self.pop, state)
         refresh_all_packed(*self.bufs, self.layout)
         self.rng[:] = rng
-        self.prm[prm_idx.CONDENSING] = float(np.asarray(state["condensing"]))
+        self.prm[prm_idx.CONDENSING] = float(condensing)
 
     def summary(self) -> dict[str, float]:
         """Population figures: RFs, micro-classifiers, mean error, volume, experience."""

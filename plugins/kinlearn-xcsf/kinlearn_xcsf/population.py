@@ -329,9 +329,15 @@ def to_state(pop: Population) -> dict[str, FloatArray]:
 def load_state(pop: Population, state: dict[str, FloatArray]) -> int:
     """Copy a state from :func:`to_state` into ``pop``; returns the number of live slots.
 
+    Everything is checked before anything is copied: a refused state leaves ``pop`` as it was.
+
     Raises:
-        ValueError: an entry is missing or does not fit this population's shapes.
+        ValueError: an entry is missing, does not fit this population's shapes, or holds values
+            no population can have (non-finite numbers, radii <= 0, numerosity < 1, negative
+            experience, errors or fitness, history counters outside the ring buffer).
     """
+    if "meta" not in state:
+        raise ValueError("state lacks the entry 'meta'")
     meta = np.asarray(state["meta"], dtype=np.int64)
     if meta.shape == (WIDE,):
         # states saved before the WIDE matching hint existed: the hint starts at 0
@@ -351,7 +357,21 @@ def load_state(pop: Population, state: dict[str, FloatArray]) -> int:
         if arr.shape != (size,) + target.shape[1:]:
             raise ValueError(f"state entry {name!r} has shape {arr.shape}, expected "
                              f"{(size,) + target.shape[1:]}")
+        if arr.dtype.kind == "f" and not np.isfinite(arr).all():
+            raise ValueError(f"state entry {name!r} holds non-finite values")
         arrays[name] = arr
+    history = pop.hist.shape[1]
+    for name, ok, what in (
+            ("radii", lambda a: a > 0, "> 0"), ("num", lambda a: a >= 1, ">= 1"),
+            ("exp", lambda a: a >= 0, ">= 0"), ("err", lambda a: a >= 0, ">= 0"),
+            ("fit", lambda a: a >= 0, ">= 0"), ("msize", lambda a: a >= 0, ">= 0"),
+            ("hcount", lambda a: (a >= 0) & (a <= history), f"in [0, {history}]"),
+            ("hhead", lambda a: (a >= 0) & (a < max(history, 1)), f"in [0, {max(history, 1)})")):
+        bad = ~ok(arrays[name])
+        if bad.any():
+            i = int(np.argmax(bad.reshape(bad.shape[0], -1).any(axis=1)))
+            raise ValueError(f"state entry {name!r} of RF {i} is {arrays[name][i]}, expected "
+                             f"{what}")
     for name, arr in arrays.items():
         getattr(pop, name)[:size] = arr
     pop.meta[:] = meta

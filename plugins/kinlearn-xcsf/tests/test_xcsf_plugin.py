@@ -145,3 +145,29 @@ def test_regressor_learn_predict_returns_the_prediction_before_the_update():
     np.testing.assert_allclose(p0, [2.0])
     with pytest.raises(ValueError):
         reg.learn_one(np.array([np.nan]), np.array([1.0]))
+
+
+@pytest.mark.parametrize("damage, match", [
+    (lambda s: s.pop("condensing"), "condensing"),
+    (lambda s: s["radii"].__setitem__((0, 0), -0.1), "radii"),
+    (lambda s: s["beta"].__setitem__((1, 0, 0), np.nan), "beta"),
+    (lambda s: s["num"].__setitem__(2, 0), "num"),
+    (lambda s: s.__setitem__("condensing", np.array(0.5)), "condensing"),
+])
+def test_a_damaged_state_is_refused_before_anything_is_restored(damage, match):
+    _, spec, samples = _planar_samples(300, 7)
+    a = create("xcsf", spec, n_max=300)
+    for s in samples:
+        a.learn(s)
+    b = create("xcsf", spec, n_max=300)
+    for s in samples[:100]:
+        b.learn(s)
+    before = b.get_state()
+    state = {k: np.array(v, copy=True) for k, v in a.get_state().items()}
+    damage(state)
+    with pytest.raises(ValueError, match=match):
+        b.set_state(state)
+    after = b.get_state()
+    assert set(after) == set(before)
+    for k in before:
+        np.testing.assert_array_equal(after[k], before[k], err_msg=k)
