@@ -40,7 +40,8 @@ class RbfnParams:
             With lambda < 1 each neuron's P is scaled so that trace(P) never exceeds its initial
             trace delta * d (anti wind-up, as in the linear baseline).
         threshold: activity below which a neuron is neither updated nor used in predictions
-            [dimensionless, activity in (0, 1]]. Spec: 1e-3 (the thesis leaves it open).
+            [dimensionless, in [0, 1); 0 uses every neuron]. Spec: 1e-3 (the thesis leaves it
+            open).
         weighting: sample weight of a neuron's update: ``"activity"`` phi_r (spec) or
             ``"normalized"`` phi_r / sum_s phi_s over the active neurons (the normalized activity
             of thesis eq. 2.27 and Fig. 2.8b).

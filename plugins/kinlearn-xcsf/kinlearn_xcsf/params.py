@@ -117,7 +117,8 @@ class XcsfParams:
         guided_prob: probability of guided mutation instead of regular mutation (thesis
             6.2) [-]; 0 (plain XCSF), 0.5 in the thesis' guided runs.
         guided_history: K, the number of recent samples each RF stores for guided mutation
-            [samples]; 100. Storage is allocated only if guided_prob > 0.
+            [samples]; 100. Storage is allocated only if guided_prob > 0, and then it must be
+            > 0 (with fewer than n + 1 stored samples an RF's child is mutated regularly).
         guided_weight_cap: upper bound of the sample weight w_k = (eps0 / e_k)^2 [-]; 1
             (**choice**: every sample within the target error weighs the same, as XCSF's
             accuracy is flat below eps0; the reshaping then stops at the accuracy the
@@ -234,6 +235,8 @@ class XcsfParams:
         need(0 < self.rls_forgetting <= 1, "rls_forgetting", "a value in (0, 1]")
         need(0 <= self.guided_prob <= 1, "guided_prob", "a probability in [0, 1]")
         need(self.guided_history >= 0, "guided_history", ">= 0")
+        need(self.guided_prob == 0 or self.guided_history > 0, "guided_history",
+             "> 0 when guided_prob > 0 (guided mutation needs stored samples)")
         need(self.guided_weight_cap > 0, "guided_weight_cap", "> 0")
         need(0 <= self.guided_min_ratio < 1, "guided_min_ratio", "a value in [0, 1)")
         need(self.subsumption_test in ("sufficient", "axes"), "subsumption_test",
