@@ -310,3 +310,30 @@ def test_atomic_files_get_the_umask_permissions_and_leave_no_temporary(tmp_path)
     assert stat.S_IMODE((tmp_path / "a.json").stat().st_mode) == 0o644
     assert stat.S_IMODE((tmp_path / "b.json").stat().st_mode) == 0o600
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.json", "b.json"]
+
+
+def test_the_learner_handle_refuses_bad_samples_before_the_plugin_sees_them():
+    learner = _trained()
+    seen = []
+
+    class Spy:
+        def learn(self, sample):
+            seen.append(sample)
+
+        def learn_many(self, samples):
+            seen.extend(samples)
+
+    learner.impl = Spy()  # type: ignore[assignment]
+    good = Sample(np.zeros(3), np.ones(3), np.zeros(2), np.ones(2))
+    for field, bad in (("q", np.nan), ("dq", np.inf), ("x", -np.inf), ("dx", np.nan)):
+        arrays = {f: getattr(good, f).copy() for f in ("q", "dq", "x", "dx")}
+        arrays[field][0] = bad
+        with pytest.raises(ValueError, match="non-finite"):
+            learner.learn(Sample(**arrays))
+        with pytest.raises(ValueError, match="non-finite"):
+            learner.learn_many([good, Sample(**arrays)])   # the whole batch is refused
+    with pytest.raises(ValueError, match="expects 3 joints"):
+        learner.learn(Sample(np.zeros(2), np.ones(2), np.zeros(2), np.ones(2)))
+    assert seen == []
+    learner.learn(good)
+    assert seen == [good]

@@ -19,6 +19,15 @@ from kinlearn_lwpr.workspace import Workspace
 
 _CHUNK = 512
 
+_MODERATE = 1e30
+"""Normalized values up to this size cannot overflow an update: its products hold at most a few
+factors (1e30^8 < 1.8e308). Larger ones, which no arm produces, take a guarded path: the model
+is copied first and restored if the update left a non-finite number behind."""
+
+
+def _moderate(*arrays: FloatArray) -> bool:
+    return all(float(np.max(np.abs(a), initial=0.0)) <= _MODERATE for a in arrays)
+
 
 def initial_projections(params: LwprParams, n: int) -> int:
     """Projections of a new RF: ``init_projections`` clamped to [2, n] (1 for n = 1)."""
@@ -143,11 +152,31 @@ class LwprModel:
             (n_out, 2): the prediction before the update's structural changes and the
             maximum activation, per output (a view, reused).
         """
+        if not _moderate(z, u, y):
+            return self._guarded(lambda: self._update(z, u, y), "the sample")
+        return self._update(z, u, y)
+
+    def _update(self, z: FloatArray, u: FloatArray, y: FloatArray) -> FloatArray:
         st = self.store
         if st.max_count >= st.capacity:
             self._reserve(1)
         st.max_count = update_sample(*self._update_pre, z, u, y, self._out, *self._update_post)
         return self._out
+
+    def _guarded(self, update, what: str):  # noqa: ANN001, ANN202 - a closure and its result
+        """Run ``update``; if it leaves a non-finite number, restore the model and refuse.
+
+        Raises:
+            ValueError: the update overflowed; the model is as it was before.
+        """
+        before = self.get_state()
+        out = update()
+        after = self.store.get_state()
+        if all(np.isfinite(np.asarray(v, dtype=np.float64)).all() for v in after.values()):
+            return out
+        self.set_state(before)
+        raise ValueError(f"LWPR: {what} (normalized values up to {_MODERATE:g} are safe) "
+                         "overflows the model's statistics; rejected, the model is unchanged")
 
     def _reserve(self, extra: int) -> None:
         cap = self.store.capacity
@@ -157,7 +186,17 @@ class LwprModel:
             self._refresh()
 
     def update_many(self, Z: FloatArray, U: FloatArray, Y: FloatArray) -> None:
-        """Learn the rows of Z, U, Y in order."""
+        """Learn the rows of Z, U, Y in order.
+
+        Raises:
+            ValueError: a row overflowed the statistics; no row of the batch is learned then.
+        """
+        if not _moderate(Z, U, Y):
+            self._guarded(lambda: self._update_many(Z, U, Y), "a sample of the batch")
+            return
+        self._update_many(Z, U, Y)
+
+    def _update_many(self, Z: FloatArray, U: FloatArray, Y: FloatArray) -> None:
         for start in range(0, Z.shape[0], _CHUNK):
             stop = min(start + _CHUNK, Z.shape[0])
             self._reserve(stop - start)

@@ -197,24 +197,33 @@ def iter_checks(plugin: LearnerPlugin, config: KitConfig | None = None) -> Itera
                 _fail(f"{name}: {what} changed the Jacobian at q={q}: "
                       f"{a.jacobian(q)} vs {b.jacobian(q)}")
 
-    def rejects_non_finite() -> None:
+    def survives_extreme_samples() -> None:
+        # finite samples pass the toolkit's check (sizes, finiteness) and reach the plugin;
+        # values this large overflow squares and products: the plugin must either refuse the
+        # sample with ValueError and keep its model, or learn it and stay finite
         kin, spec = _planar2()
         learner = _new(plugin, spec, cfg)
         learner.learn_many(list(kinematic_stream(kin, spec, 300, seed=15)))
-        before = learner.get_state()
         good = next(kinematic_stream(kin, spec, 1, seed=16))
-        for fld in ("q", "dq", "x", "dx"):
-            for bad_value in (np.nan, np.inf):
-                arrays = {f: getattr(good, f).copy() for f in ("q", "dq", "x", "dx")}
-                arrays[fld][0] = bad_value
-                try:
-                    learner.learn(Sample(**arrays))
-                except ValueError:
-                    pass
-                else:
-                    _fail(f"{name}: a sample with {fld}[0] = {bad_value} was accepted")
+        for what, scale in (("dq and dx", {"dq": 1e200, "dx": 1e200}), ("dx", {"dx": 1e300}),
+                            ("x", {"x": 1e300})):
+            before = learner.get_state()
+            arrays = {f: getattr(good, f) * scale.get(f, 1.0) for f in ("q", "dq", "x", "dx")}
+            try:
+                learner.impl.learn(Sample(**arrays))
+            except ValueError:
                 if not _states_equal(before, learner.get_state()):
-                    _fail(f"{name}: a rejected sample ({fld}[0] = {bad_value}) changed the model")
+                    _fail(f"{name}: a refused sample ({what} scaled by "
+                          f"{max(scale.values()):g}) changed the model")
+                continue
+            state = learner.get_state()
+            broken = [k for k, v in state.items()
+                      if np.asarray(v).dtype.kind == "f" and not np.isfinite(v).all()]
+            J = learner.jacobian(good.q)
+            if broken or not np.isfinite(J).all():
+                _fail(f"{name}: a finite sample with {what} scaled by {max(scale.values()):g} "
+                      f"was learned and made the model non-finite ({broken or 'jacobian'}); "
+                      "refuse such a sample with ValueError, leaving the model unchanged")
 
     def validates_params() -> None:
         spec, _ = constant_problem()
@@ -273,7 +282,7 @@ def iter_checks(plugin: LearnerPlugin, config: KitConfig | None = None) -> Itera
     yield Check(f"{name}-deterministic", deterministic)
     yield Check(f"{name}-state-roundtrip", state_roundtrip)
     yield Check(f"{name}-save-load", save_load)
-    yield Check(f"{name}-rejects-non-finite", rejects_non_finite)
+    yield Check(f"{name}-survives-extreme-samples", survives_extreme_samples)
     yield Check(f"{name}-validates-params", validates_params)
     if plugin.create_regressor is not None:
         yield Check(f"{name}-regressor", regressor)
