@@ -87,7 +87,8 @@ def retest(results: str | Path, test_seeds: Sequence[int] | None = None, *,
 
     Returns:
         ``{"results", "scenario", "rows": [{"run", "test_seed", gr, pe, ae_deg, steps,
-        jac_err, dir_err_deg, pe_cart, ae_cart_deg[, tasks]}], "median_by_test_seed": {seed: {metric: median over runs}}}``.
+        jac_err, dir_err_deg, pe_cart, ae_cart_deg[, tasks]}],
+        "median_by_test_seed": {seed: {metric: median over runs}}}``.
     """
     folder = Path(results)
     if not folder.is_dir():
