@@ -36,6 +36,36 @@ def test_run_writes_the_results_folder(tmp_path):
     again = run("icub-visual-servoing-analytic", tmp_path, SHORT, progress=False)
     assert again["runs"] == summary["runs"]
     assert (tmp_path / "runs/000/result.json").stat().st_mtime_ns == stamp
+    # more runs keep the finished one and add the next
+    more = run("icub-visual-servoing-analytic", tmp_path, {**SHORT, "runs": 2}, progress=False)
+    assert more["runs"][0] == summary["runs"][0] and len(more["runs"]) == 2
+    assert (tmp_path / "runs/000/result.json").stat().st_mtime_ns == stamp
+    # another scenario into the same folder is refused, and nothing is overwritten
+    from kinlearn.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="protocol.step_limit: 40 in the folder, 30 now"):
+        run("icub-visual-servoing-analytic", tmp_path, {**SHORT, "protocol.step_limit": 30},
+            progress=False)
+    assert (tmp_path / "runs/000/result.json").stat().st_mtime_ns == stamp
+
+
+def test_an_interrupted_icub_run_summarizes_the_runs_it_finished(tmp_path, monkeypatch):
+    import kinlearn.icub.experiment as experiment
+
+    real = experiment.run_one
+
+    def second_is_interrupted(sc, index, out, progress=True):
+        if index == 1:
+            raise KeyboardInterrupt
+        return real(sc, index, out, progress=progress)
+
+    monkeypatch.setattr(experiment, "run_one", second_is_interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        experiment.run("icub-visual-servoing-analytic", tmp_path, {**SHORT, "runs": 3},
+                       progress=False)
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert [r["seed"] for r in summary["runs"]] == [0]
+    assert (tmp_path / "figures" / "curve.png").is_file()
 
 
 def test_any_learner_plugin_by_name(tmp_path):

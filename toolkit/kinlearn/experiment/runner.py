@@ -192,14 +192,16 @@ def _differences(path: Path, sc: Scenario) -> list[tuple[str, Any, Any]]:
     for key in ("runs", "engine"):
         old.pop(key, None)
         new.pop(key, None)
-    return _diff(old, new, "")
+    return dict_differences(old, new)
 
 
-def _diff(a: Any, b: Any, prefix: str) -> list[tuple[str, Any, Any]]:
+def dict_differences(a: Any, b: Any, prefix: str = "") -> list[tuple[str, Any, Any]]:
+    """(dotted key, value in ``a``, value in ``b``) wherever two nested mappings differ."""
     if isinstance(a, dict) and isinstance(b, dict):
         out: list[tuple[str, Any, Any]] = []
         for k in sorted(set(a) | set(b), key=str):
-            out += _diff(a.get(k), b.get(k), f"{prefix}{k}" if not prefix else f"{prefix}.{k}")
+            out += dict_differences(a.get(k), b.get(k),
+                                    f"{prefix}{k}" if not prefix else f"{prefix}.{k}")
         return out
     return [] if a == b else [(prefix or "scenario", a, b)]
 
@@ -360,8 +362,11 @@ def run_command(args: argparse.Namespace) -> int:
         if args.seed is not None:
             overrides["seed"] = args.seed
         out = Path(args.out) if args.out else Path("results") / Path(args.scenario).stem
-        summary = icub_run(str(find_scenario(args.scenario)), out, overrides,
-                           progress=not args.no_progress)
+        try:
+            summary = icub_run(str(find_scenario(args.scenario)), out, overrides,
+                               progress=not args.no_progress)
+        except KeyboardInterrupt:
+            return 130
         print_table(summary, f"{Path(args.scenario).stem}: asterisk test ({out})")
         return 0
     sc, out = _resolve(args, args.scenario)

@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from kinlearn.errors import KinlearnError
+from kinlearn.errors import ConfigError, KinlearnError
 from kinlearn.icub.config import IcubScenario, load_icub_scenario, scenario_dict
 from kinlearn.icub.description import SERVO_ROBOT
 from kinlearn.icub.session import ServoSession, TaskResult
@@ -206,28 +206,62 @@ def run(scenario: str | Path | dict[str, Any], out_dir: str | Path,
 
     Args:
         scenario: a YAML path, a shipped scenario name, or the scenario as a mapping.
-        out_dir: the results folder (created; finished runs of the same scenario are kept).
+        out_dir: the results folder (created; finished runs of the same scenario are kept, more
+            runs are added to them; a folder with finished runs of another scenario is refused).
         overrides: dotted-key overrides, e.g. ``{"protocol.train_steps": 2000}``.
         progress: show a progress bar on stderr.
+
+    Raises:
+        ConfigError: ``out_dir`` holds finished runs of a different scenario.
+        KeyboardInterrupt: after the summary and figures of the runs finished so far are
+            written.
     """
+    from kinlearn.experiment.runner import dict_differences
+
     sc = load_icub_scenario(scenario, overrides)
     out = Path(out_dir)
     resolved = scenario_dict(sc)
     previous = out / "scenario.yaml"
-    same = previous.is_file() and yaml.safe_load(previous.read_text()) == resolved
+    finished = {i: r for i in range(sc.runs) if (r := _finished(out, i)) is not None}
+    if previous.is_file() and list((out / "runs").glob("*/result.json")):
+        old = scenario_dict(load_icub_scenario(str(previous)))
+        differ = dict_differences({k: v for k, v in old.items() if k != "runs"},
+                                  {k: v for k, v in resolved.items() if k != "runs"})
+        if differ:
+            shown = "; ".join(f"{k}: {a!r} in the folder, {b!r} now" for k, a, b in differ[:5])
+            raise ConfigError(f"{out}: holds completed runs of a different scenario ({shown}); "
+                              "choose another --out or delete the folder",
+                              source=str(previous), field=differ[0][0])
     atomic_write_bytes(previous, yaml.safe_dump(resolved, sort_keys=False).encode())
     if progress:
         notice = compile_notice(sc.learner.name)
         if notice:
             print(notice, file=sys.stderr)
     results = []
-    for i in range(sc.runs):
-        res_file = out / "runs" / f"{i:03d}" / "result.json"
-        if same and res_file.is_file():
-            results.append(json.loads(res_file.read_text()))
-            continue
-        results.append(run_one(sc, i, out, progress=progress))
-    summary = summarize(sc.name, results)
+    try:
+        for i in range(sc.runs):
+            results.append(finished[i] if i in finished else run_one(sc, i, out,
+                                                                    progress=progress))
+    except KeyboardInterrupt:
+        if results:
+            _summarize_into(out, sc.name, results)
+        raise
+    return _summarize_into(out, sc.name, results)
+
+
+def _finished(out: Path, index: int) -> dict[str, Any] | None:
+    """Run ``index``'s result.json (written last, so the run is complete), or None."""
+    path = out / "runs" / f"{index:03d}" / "result.json"
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    return data if isinstance(data, dict) and isinstance(data.get("final"), dict) else None
+
+
+def _summarize_into(out: Path, name: str, results: list[dict[str, Any]]) -> dict[str, Any]:
+    """summary.json and the figures of ``results``; returns the summary."""
+    summary = summarize(name, results)
     _write_json(out / "summary.json", summary)
     from kinlearn.icub.figures import make_figures
 
