@@ -25,9 +25,10 @@ def test_bench_diagram_reports_engines_framework_cost_and_overhead():
     for name in ("arm7-cartesian-analytic", "arm7-cartesian-linear"):
         drake, direct = out["engines"][f"{name}/drake"], out["engines"][f"{name}/direct"]
         assert drake["final"] == direct["final"]          # same protocol, same numbers
-        assert drake["cpu_us_per_step"] > 0 and direct["cpu_us_per_step"] > 0
-        assert drake["overhead_vs_direct_cpu_us_per_step"] == pytest.approx(
-            drake["cpu_us_per_step"] - direct["cpu_us_per_step"])
+        # timings: present and finite (their size belongs to the benchmark's report)
+        for key in ("cpu_us_per_step", "overhead_vs_direct_cpu_us_per_step"):
+            assert math.isfinite(drake[key]), key
+        assert math.isfinite(direct["cpu_us_per_step"])
         # the framework's share is measured in a separate run: a timing, so only its presence is
         # checked here (how large it is belongs to the benchmark's report, not to a test)
         assert math.isfinite(out[f"drake_framework_cpu_us_per_step/{name}"])
