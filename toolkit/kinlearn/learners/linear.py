@@ -61,19 +61,23 @@ class LinearJacobian:
 
     def learn(self, sample: Sample) -> None:
         """One RLS step on (dq, dx)."""
-        if np.linalg.norm(sample.dq) < self.params.min_excitation:
+        with np.errstate(over="ignore"):
+            excitation = np.linalg.norm(sample.dq)
+        if excitation < self.params.min_excitation:
             return
         beta0, P0 = self.beta.copy(), self.P.copy()
-        rls_update(self.beta, self.P, sample.dq, sample.dx, forgetting=self.params.forgetting,
-                   trace_max=self.trace_max)
+        with np.errstate(over="ignore", invalid="ignore"):   # an overflow is refused below
+            rls_update(self.beta, self.P, sample.dq, sample.dx,
+                       forgetting=self.params.forgetting, trace_max=self.trace_max)
         if self.params.eig_max > 0 and self.params.forgetting < 1.0:
             bound_eigenvalues(self.P, self.params.eig_max)
         total = float(self.beta.sum()) + float(self.P.sum())
         if total - total != 0.0:  # an inf or NaN anywhere (an overflow of a huge sample)
             self.beta, self.P = beta0, P0
-            raise ValueError(f"linear: the sample (|dq| {np.linalg.norm(sample.dq):.3g}, |dx| "
-                             f"{np.linalg.norm(sample.dx):.3g}) overflows the RLS update; "
-                             "rejected, the model is unchanged")
+            with np.errstate(over="ignore"):
+                size = np.linalg.norm(sample.dx)
+            raise ValueError(f"linear: the sample (|dq| {excitation:.3g}, |dx| {size:.3g}) "
+                             "overflows the RLS update; rejected, the model is unchanged")
         self.n_samples += 1
 
     def jacobian(self, q: FloatArray) -> FloatArray:
@@ -120,7 +124,9 @@ class LinearRegressor:
         """
         x, y = self.spec.check_sample(x, y, "the linear regressor")
         beta0, P0 = self.beta.copy(), self.P.copy()
-        rls_update(self.beta, self.P, np.append(x, 1.0), y, forgetting=self.params.forgetting)
+        with np.errstate(over="ignore", invalid="ignore"):   # an overflow is refused below
+            rls_update(self.beta, self.P, np.append(x, 1.0), y,
+                       forgetting=self.params.forgetting)
         total = float(self.beta.sum()) + float(self.P.sum())
         if total - total != 0.0:  # an inf or NaN anywhere
             self.beta, self.P = beta0, P0

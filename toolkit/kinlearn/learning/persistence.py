@@ -117,7 +117,8 @@ def _read(path: str | os.PathLike[str]) -> tuple[dict[str, Any], dict[str, np.nd
     if not path.is_file():
         raise ModelFileError(f"{path}: no such model file")
     try:
-        with np.load(path, allow_pickle=False) as npz:
+        # the file is opened here so that it is closed even when np.load fails on it
+        with open(path, "rb") as fh, np.load(fh, allow_pickle=False) as npz:
             if HEADER_KEY not in npz.files:
                 raise ModelFileError(f"{path}: not a kinlearn model (no {HEADER_KEY} entry)")
             raw = bytes(npz[HEADER_KEY].tobytes())
