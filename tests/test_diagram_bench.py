@@ -28,7 +28,7 @@ def test_bench_diagram_reports_engines_framework_cost_and_overhead():
         # timings: present and finite (their size belongs to the benchmark's report)
         for key in ("cpu_us_per_step", "overhead_vs_direct_cpu_us_per_step"):
             assert math.isfinite(drake[key]), key
-        assert math.isfinite(direct["cpu_us_per_step"])
+        assert drake["cpu_us_per_step"] > 0 and direct["cpu_us_per_step"] > 0
         # the framework's share is measured in a separate run: a timing, so only its presence is
         # checked here (how large it is belongs to the benchmark's report, not to a test)
         assert math.isfinite(out[f"drake_framework_cpu_us_per_step/{name}"])

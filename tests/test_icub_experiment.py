@@ -59,13 +59,28 @@ def test_an_interrupted_icub_run_summarizes_the_runs_it_finished(tmp_path, monke
             raise KeyboardInterrupt
         return real(sc, index, out, progress=progress)
 
+    # run 2 finished in an earlier call with --runs 3 ... (here: runs 0 and 2 exist on disk)
+    experiment.run("icub-visual-servoing-analytic", tmp_path, {**SHORT, "runs": 1},
+                   progress=False)
+    real(load_icub_scenario("icub-visual-servoing-analytic", {**SHORT, "runs": 3}), 2,
+         tmp_path, progress=False)
     monkeypatch.setattr(experiment, "run_one", second_is_interrupted)
     with pytest.raises(KeyboardInterrupt):
         experiment.run("icub-visual-servoing-analytic", tmp_path, {**SHORT, "runs": 3},
                        progress=False)
     summary = json.loads((tmp_path / "summary.json").read_text())
-    assert [r["seed"] for r in summary["runs"]] == [0]
+    assert [r["seed"] for r in summary["runs"]] == [0, 2]      # every finished run
     assert (tmp_path / "figures" / "curve.png").is_file()
+
+
+def test_icub_runs_without_their_scenario_file_are_run_again(tmp_path):
+    from kinlearn.icub.experiment import run
+
+    run("icub-visual-servoing-analytic", tmp_path, SHORT, progress=False)
+    (tmp_path / "scenario.yaml").unlink()
+    stamp = (tmp_path / "runs/000/result.json").stat().st_mtime_ns
+    run("icub-visual-servoing-analytic", tmp_path, SHORT, progress=False)
+    assert (tmp_path / "runs/000/result.json").stat().st_mtime_ns != stamp
 
 
 def test_any_learner_plugin_by_name(tmp_path):

@@ -83,9 +83,13 @@ def test_a_periodic_coordinate_is_measured_the_short_way_round():
     shifted = target + np.array([2 * math.pi, 0.0, 0.0])
     again = task_metrics(x, True, 4, shifted, periodic=(True, False, False))
     assert again == pytest.approx(wrapped)
-    # no periodic coordinate: the same numbers as without the argument, bit for bit
+    # a periodic path that needs no wrapping: the same numbers as without the argument, bit for
+    # bit (the sequential kernel, not the vectorized sums of the wrapped path)
     rng = np.random.default_rng(3)
-    y, t = rng.normal(size=(12, 3)), rng.normal(size=3)
-    assert task_metrics(y, False, 11, t, periodic=(False,) * 3) == task_metrics(y, False, 11, t)
+    for _ in range(50):
+        y = np.cumsum(rng.normal(scale=0.05, size=(15, 3)), axis=0)
+        t = rng.normal(scale=0.3, size=3)
+        assert task_metrics(y, True, 14, t, periodic=(True, False, False)) == \
+            task_metrics(y, True, 14, t)
     with pytest.raises(ValueError, match="periodic"):
-        task_metrics(y, False, 11, t, periodic=(True, False))
+        task_metrics(y, False, 14, t, periodic=(True, False))

@@ -191,7 +191,8 @@ def test_egocentric_tests_also_measure_the_hand_path_in_cartesian_space():
                                                      "protocol.test_tasks": 3})
     parts = parts_of(sc, 0)
     tk, dt = parts.tk, sc.plant.dt
-    machine = ProtocolMachine(sc.protocol, dt, parts.test_tasks, iter(parts.training), lambda: 0)
+    machine = ProtocolMachine(sc.protocol, dt, parts.test_tasks, iter(parts.training), lambda: 0,
+                              periodic=np.array(tk.task_map.periodic))   # as the engines do
     J = np.zeros((3, 7))
     q = parts.test_tasks[0].q_start
     machine.observe(q, tk.position(q), tk.task(q), J, J)          # after start(): to the tests

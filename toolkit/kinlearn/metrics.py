@@ -75,6 +75,14 @@ def _path_metrics(x: FloatArray, x_target: FloatArray) -> tuple[float, float, fl
     return path, math.sqrt(net), ang, n_ang
 
 
+def _wraps(x: FloatArray, x_target: FloatArray, mask: np.ndarray) -> bool:
+    """Whether a step or a direction to the target of a periodic column is >= pi long, so
+    that the short way round differs from the raw difference."""
+    xp = x[:, mask]
+    return bool((np.abs(np.diff(xp, axis=0)) >= math.pi).any()
+                or (np.abs(x_target[mask] - xp[:-1]) >= math.pi).any())
+
+
 def _unwrapped(x: FloatArray, x_target: FloatArray,
                mask: np.ndarray) -> tuple[FloatArray, FloatArray]:
     """(trajectory, per-step targets) with the periodic columns' differences the short way round:
@@ -131,8 +139,9 @@ def task_metrics(x_traj: FloatArray, reached: bool, steps: int,
     if mask.any():
         if mask.shape != (x.shape[1],):
             raise ValueError(f"periodic has {mask.shape[0]} entries for {x.shape[1]} coordinates")
+    if mask.any() and _wraps(x, xt, mask):
         path, net, ang, n_ang = _path_metrics_targets(*_unwrapped(x, xt, mask))
-    else:
+    else:   # nothing to wrap: the sequential kernel, bit for bit as without ``periodic``
         path, net, ang, n_ang = _path_metrics(x, xt)
     if path < _EPS:
         return {"gr": gr, "pe": 0.0, "ae_deg": 90.0, "steps": float(steps)}

@@ -11,6 +11,7 @@ import numpy as np
 from kinlearn.learning import FloatArray
 
 from kinlearn_lwpr import layout as L
+from kinlearn_lwpr.compiled import entry
 from kinlearn_lwpr.params import LwprParams
 from kinlearn_lwpr.prediction import jacobian, local_slopes, predict
 from kinlearn_lwpr.storage import RFStore
@@ -25,8 +26,18 @@ factors (1e30^8 < 1.8e308). Larger ones, which no arm produces, take a guarded p
 is copied first and restored if the update left a non-finite number behind."""
 
 
+@entry
+def _moderate_all(a: FloatArray, bound: float) -> bool:
+    """Every |a_i| <= bound (NaN fails), over a C-ordered array of any shape."""
+    flat = a.reshape(-1)
+    for i in range(flat.shape[0]):
+        if not abs(flat[i]) <= bound:
+            return False
+    return True
+
+
 def _moderate(*arrays: FloatArray) -> bool:
-    return all(float(np.max(np.abs(a), initial=0.0)) <= _MODERATE for a in arrays)
+    return all(_moderate_all(np.ascontiguousarray(a), _MODERATE) for a in arrays)
 
 
 def initial_projections(params: LwprParams, n: int) -> int:

@@ -95,7 +95,8 @@ class ProtocolMachine:
                  on_phase: Callable[[dict[str, Any]], None] | None = None,
                  periodic: tuple[bool, ...] | None = None) -> None:
         self.cfg, self.dt = cfg, dt
-        self.periodic = tuple(bool(b) for b in periodic) if periodic and any(periodic) else None
+        flags = tuple(bool(b) for b in periodic) if periodic is not None else ()
+        self.periodic = flags if any(flags) else None
         self.test_tasks = list(test_tasks)
         self.training = training
         self.n_rfs = n_rfs

@@ -222,7 +222,9 @@ def run(scenario: str | Path | dict[str, Any], out_dir: str | Path,
     out = Path(out_dir)
     resolved = scenario_dict(sc)
     previous = out / "scenario.yaml"
-    finished = {i: r for i in range(sc.runs) if (r := _finished(out, i)) is not None}
+    # finished runs are kept only where the folder says which scenario they ran
+    finished = ({i: r for i in range(sc.runs) if (r := _finished(out, i)) is not None}
+                if previous.is_file() else {})
     if previous.is_file() and list((out / "runs").glob("*/result.json")):
         old = scenario_dict(load_icub_scenario(str(previous)))
         differ = dict_differences({k: v for k, v in old.items() if k != "runs"},
@@ -237,16 +239,18 @@ def run(scenario: str | Path | dict[str, Any], out_dir: str | Path,
         notice = compile_notice(sc.learner.name)
         if notice:
             print(notice, file=sys.stderr)
-    results = []
     try:
         for i in range(sc.runs):
-            results.append(finished[i] if i in finished else run_one(sc, i, out,
-                                                                    progress=progress))
+            if i not in finished:
+                finished[i] = run_one(sc, i, out, progress=progress)
     except KeyboardInterrupt:
-        if results:
-            _summarize_into(out, sc.name, results)
+        if finished:   # every finished run, in run order; a failing figure must not hide ^C
+            try:
+                _summarize_into(out, sc.name, [finished[i] for i in sorted(finished)])
+            except Exception as exc:  # noqa: BLE001 - reported, the interrupt goes on
+                print(f"{out}: the summary of the finished runs failed: {exc}", file=sys.stderr)
         raise
-    return _summarize_into(out, sc.name, results)
+    return _summarize_into(out, sc.name, [finished[i] for i in range(sc.runs)])
 
 
 def _finished(out: Path, index: int) -> dict[str, Any] | None:
