@@ -28,6 +28,7 @@ from collections.abc import Iterable, Mapping
 import numpy as np
 
 from kinlearn.learning.types import FloatArray
+from kinlearn.taskspace import nearest_target, wrap_difference
 
 try:  # optional: the kernel below runs as plain Python without Numba
     from numba import njit as _njit
@@ -89,12 +90,9 @@ def _unwrapped(x: FloatArray, x_target: FloatArray,
     the trajectory unwrapped (its steps wrapped into [-pi, pi)), and for step i the target moved
     by whole turns to within pi of x_{i-1} (row i - 1 of the targets)."""
     xu = x.copy()
-    d = np.diff(x[:, mask], axis=0)
-    d = (d + math.pi) % (2.0 * math.pi) - math.pi
-    xu[1:, mask] = x[0, mask] + np.cumsum(d, axis=0)
-    T = np.repeat(x_target[None, :], x.shape[0] - 1, axis=0)
-    rel = T[:, mask] - xu[:-1, mask]
-    T[:, mask] -= 2.0 * math.pi * np.round(rel / (2.0 * math.pi))
+    steps = wrap_difference(np.diff(x, axis=0), mask)[:, mask]
+    xu[1:, mask] = x[0, mask] + np.cumsum(steps, axis=0)
+    T = np.array(np.broadcast_to(nearest_target(xu[:-1], x_target, mask), xu[:-1].shape))
     return xu, T
 
 
@@ -136,9 +134,8 @@ def task_metrics(x_traj: FloatArray, reached: bool, steps: int,
     if x.shape[0] == 1:
         return {"gr": gr, "pe": 100.0, "ae_deg": 0.0, "steps": float(steps)}
     mask = np.asarray(periodic if periodic is not None else (), dtype=bool)
-    if mask.any():
-        if mask.shape != (x.shape[1],):
-            raise ValueError(f"periodic has {mask.shape[0]} entries for {x.shape[1]} coordinates")
+    if mask.any() and mask.shape != (x.shape[1],):
+        raise ValueError(f"periodic has {mask.shape[0]} entries for {x.shape[1]} coordinates")
     if mask.any() and _wraps(x, xt, mask):
         path, net, ang, n_ang = _path_metrics_targets(*_unwrapped(x, xt, mask))
     else:   # nothing to wrap: the sequential kernel, bit for bit as without ``periodic``

@@ -53,6 +53,12 @@ def wrap_difference(d: FloatArray, periodic: tuple[bool, ...] | FloatArray) -> F
     return out
 
 
+def periodic_flags(periodic: tuple[bool, ...] | FloatArray | None) -> tuple[bool, ...] | None:
+    """``periodic`` as a tuple of bools, or None when no coordinate is periodic (or None)."""
+    flags = tuple(bool(b) for b in periodic) if periodic is not None else ()
+    return flags if any(flags) else None
+
+
 def nearest_target(x: FloatArray, target: FloatArray,
                    periodic: tuple[bool, ...] | FloatArray) -> FloatArray:
     """``target`` with each periodic coordinate moved by a whole number of turns to within pi
@@ -62,19 +68,19 @@ def nearest_target(x: FloatArray, target: FloatArray,
     is returned as it is (the same object), bit for bit.
 
     Args:
-        x: the current task position, shape (dim,).
-        target: the task target, shape (dim,); not modified.
+        x: the current task position, shape (dim,), or one per row, (k, dim).
+        target: the task target, of x's shape (or (dim,) for rows of x); not modified.
         periodic: per coordinate, whether it is an angle modulo 2 pi.
     """
     mask = np.asarray(periodic, dtype=bool)
     if not mask.any():
         return target
-    turns = np.round((np.asarray(target, float)[mask] - np.asarray(x, float)[mask])
+    turns = np.round((np.asarray(target, float)[..., mask] - np.asarray(x, float)[..., mask])
                      / (2.0 * math.pi))
     if not turns.any():
         return target
-    out = np.array(target, dtype=float)
-    out[mask] -= 2.0 * math.pi * turns
+    out = np.array(np.broadcast_to(target, turns.shape[:-1] + mask.shape), dtype=float)
+    out[..., mask] -= 2.0 * math.pi * turns
     return out
 
 

@@ -14,8 +14,8 @@ from kinlearn.bench.common import (
     machine_info,
     memory_info,
     pin_one_core,
-    restores_affinity,
     progress,
+    restores_affinity,
     state_bytes,
     summarize,
 )

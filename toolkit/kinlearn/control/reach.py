@@ -25,7 +25,7 @@ from kinlearn.control.profile import VelocityProfile
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.learning.types import FloatArray
 from kinlearn.metrics import task_metrics
-from kinlearn.taskspace import nearest_target
+from kinlearn.taskspace import nearest_target, periodic_flags
 from kinlearn.tasks import Task
 
 __all__ = ["DEFAULT_PROFILE", "OnStep", "ReachResult", "reach"]
@@ -145,7 +145,7 @@ def reach(task_kin: TaskKinematics, jacobian: Callable[[FloatArray], FloatArray]
     P = np.empty((limit + 1, 3))
 
     analytic = jacobian is None
-    periodic = task_kin.task_map.periodic if any(task_kin.task_map.periodic) else None
+    periodic = periodic_flags(task_kin.task_map.periodic)
     task_jacobian = task_kin.task_jacobian
     position, to_task = task_kin.position, task_kin.task_map.map
     if analytic:

@@ -107,7 +107,7 @@ def plot_compare(report: dict[str, Any], path: str | Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from kinlearn.experiment.report import LABELS, _save
+    from kinlearn.experiment.report import LABELS, save_figure
 
     fig, axes = plt.subplots(2, 3, figsize=(13, 6.5))
     for k, (name, folder) in enumerate(zip(report["labels"], report["folders"])):
@@ -135,6 +135,6 @@ def plot_compare(report: dict[str, Any], path: str | Path) -> Path:
                  fontsize=10)
     fig.tight_layout()
     out = Path(path)
-    _save(fig, out)
+    save_figure(fig, out)
     plt.close(fig)
     return out

@@ -36,7 +36,7 @@ from kinlearn.jacobian_metrics import direction_error_deg
 from kinlearn.learning.types import FloatArray
 from kinlearn.metrics import aggregate, task_metrics
 from kinlearn.scenario import ProtocolConfig
-from kinlearn.taskspace import nearest_target
+from kinlearn.taskspace import nearest_target, periodic_flags
 from kinlearn.tasks import Task
 
 
@@ -95,8 +95,7 @@ class ProtocolMachine:
                  on_phase: Callable[[dict[str, Any]], None] | None = None,
                  periodic: tuple[bool, ...] | None = None) -> None:
         self.cfg, self.dt = cfg, dt
-        flags = tuple(bool(b) for b in periodic) if periodic is not None else ()
-        self.periodic = flags if any(flags) else None
+        self.periodic = periodic_flags(periodic)
         self.test_tasks = list(test_tasks)
         self.training = training
         self.n_rfs = n_rfs

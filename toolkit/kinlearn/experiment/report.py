@@ -42,8 +42,6 @@ def save_figure(fig, path: Path, dpi: int = 110,  # noqa: ANN001 - a matplotlib 
     atomic_write_bytes(path, buf.getvalue())
 
 
-_save = save_figure
-
 
 def make_figures(out: Path) -> list[Path]:
     """Write figures/final_boxplots.png and figures/learning_curves.png for a results folder."""
@@ -69,7 +67,7 @@ def make_figures(out: Path) -> list[Path]:
     fig.suptitle(f"{name}: final offline performance over {len(runs)} {plural} "
                  "(cf. thesis Fig. 8.5)", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.93))
-    _save(fig, figs / "final_boxplots.png")
+    save_figure(fig, figs / "final_boxplots.png")
     plt.close(fig)
     written.append(figs / "final_boxplots.png")
 
@@ -94,7 +92,7 @@ def make_figures(out: Path) -> list[Path]:
                      f"{'run' if len(curves) == 1 else 'runs'} (cf. thesis Fig. 8.7-8.9)",
                      fontsize=10)
         fig.tight_layout()
-        _save(fig, figs / "learning_curves.png")
+        save_figure(fig, figs / "learning_curves.png")
         plt.close(fig)
         written.append(figs / "learning_curves.png")
     return written

@@ -162,7 +162,7 @@ def plot_retest(report: dict[str, Any], path: str | Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from kinlearn.experiment.report import _save
+    from kinlearn.experiment.report import save_figure
 
     seeds = list(dict.fromkeys(r["test_seed"] for r in report["rows"]))
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.6))
@@ -178,6 +178,6 @@ def plot_retest(report: dict[str, Any], path: str | Path) -> Path:
                  "(box: quartiles, whiskers: min-max)")
     fig.tight_layout()
     out = Path(path)
-    _save(fig, out)
+    save_figure(fig, out)
     plt.close(fig)
     return out

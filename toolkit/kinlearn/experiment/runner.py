@@ -118,13 +118,7 @@ def run_scenario(sc: Scenario, out: Path, *, workers: int = 1, progress: bool = 
     scenario_text = yaml_text(resolved(sc))
     previous = out / "scenario.yaml"
     if previous.is_file() and completed_runs(out):
-        differ = _differences(previous, sc)
-        if differ:
-            shown = "; ".join(f"{k}: {a!r} in the folder, {b!r} now" for k, a, b in differ[:5])
-            more = f" (and {len(differ) - 5} more)" if len(differ) > 5 else ""
-            raise ConfigError(
-                f"{out}: holds completed runs of a different scenario ({shown}{more}); choose "
-                "another --out or delete the folder", source=str(previous), field=differ[0][0])
+        refuse_other_scenario(out, previous, _differences(previous, sc))
     atomic_write_bytes(previous, scenario_text.encode())
     done = {i: r for i, r in completed_runs(out).items() if i < sc.runs}
     extra = sorted(set(completed_runs(out)) - set(done))
@@ -193,6 +187,21 @@ def _differences(path: Path, sc: Scenario) -> list[tuple[str, Any, Any]]:
         old.pop(key, None)
         new.pop(key, None)
     return dict_differences(old, new)
+
+
+def refuse_other_scenario(out: Path, previous: Path, differ: list[tuple[str, Any, Any]]) -> None:
+    """Raise if ``out``, holding completed runs of ``previous``, differs as ``differ`` says.
+
+    Raises:
+        ConfigError: naming the first five differing fields (none if ``differ`` is empty).
+    """
+    if not differ:
+        return
+    shown = "; ".join(f"{k}: {a!r} in the folder, {b!r} now" for k, a, b in differ[:5])
+    more = f" (and {len(differ) - 5} more)" if len(differ) > 5 else ""
+    raise ConfigError(
+        f"{out}: holds completed runs of a different scenario ({shown}{more}); choose "
+        "another --out or delete the folder", source=str(previous), field=differ[0][0])
 
 
 def dict_differences(a: Any, b: Any, prefix: str = "") -> list[tuple[str, Any, Any]]:

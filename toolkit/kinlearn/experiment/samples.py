@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from kinlearn.learning.types import FloatArray, Sample
-from kinlearn.taskspace import wrap_difference
+from kinlearn.taskspace import periodic_flags, wrap_difference
 
 
 class SampleBuilder:
@@ -31,7 +31,7 @@ class SampleBuilder:
                  learn_at_limits: bool = False, min_error: float = 0.0,
                  periodic: tuple[bool, ...] | None = None) -> None:
         self.lower, self.upper, self.dt = np.asarray(lower), np.asarray(upper), float(dt)
-        self.periodic = tuple(bool(b) for b in periodic) if periodic and any(periodic) else None
+        self.periodic = periodic_flags(periodic)
         self.learn_at_limits = learn_at_limits
         self.min_error = min_error
         self.q_prev: FloatArray | None = None

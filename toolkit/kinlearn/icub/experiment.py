@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from kinlearn.errors import ConfigError, KinlearnError
+from kinlearn.errors import KinlearnError
 from kinlearn.icub.config import IcubScenario, load_icub_scenario, scenario_dict
 from kinlearn.icub.description import SERVO_ROBOT
 from kinlearn.icub.session import ServoSession, TaskResult
@@ -216,24 +216,21 @@ def run(scenario: str | Path | dict[str, Any], out_dir: str | Path,
         KeyboardInterrupt: after the summary and figures of the runs finished so far are
             written.
     """
-    from kinlearn.experiment.runner import dict_differences
+    from kinlearn.experiment.results import completed_runs
+    from kinlearn.experiment.runner import dict_differences, refuse_other_scenario
 
     sc = load_icub_scenario(scenario, overrides)
     out = Path(out_dir)
     resolved = scenario_dict(sc)
     previous = out / "scenario.yaml"
     # finished runs are kept only where the folder says which scenario they ran
-    finished = ({i: r for i in range(sc.runs) if (r := _finished(out, i)) is not None}
-                if previous.is_file() else {})
-    if previous.is_file() and list((out / "runs").glob("*/result.json")):
+    done = completed_runs(out) if previous.is_file() else {}
+    if done:
         old = scenario_dict(load_icub_scenario(str(previous)))
-        differ = dict_differences({k: v for k, v in old.items() if k != "runs"},
-                                  {k: v for k, v in resolved.items() if k != "runs"})
-        if differ:
-            shown = "; ".join(f"{k}: {a!r} in the folder, {b!r} now" for k, a, b in differ[:5])
-            raise ConfigError(f"{out}: holds completed runs of a different scenario ({shown}); "
-                              "choose another --out or delete the folder",
-                              source=str(previous), field=differ[0][0])
+        refuse_other_scenario(out, previous, dict_differences(
+            {k: v for k, v in old.items() if k != "runs"},
+            {k: v for k, v in resolved.items() if k != "runs"}))
+    finished = {i: r for i, r in done.items() if i < sc.runs}
     atomic_write_bytes(previous, yaml.safe_dump(resolved, sort_keys=False).encode())
     if progress:
         notice = compile_notice(sc.learner.name)
@@ -251,16 +248,6 @@ def run(scenario: str | Path | dict[str, Any], out_dir: str | Path,
                 print(f"{out}: the summary of the finished runs failed: {exc}", file=sys.stderr)
         raise
     return _summarize_into(out, sc.name, [finished[i] for i in range(sc.runs)])
-
-
-def _finished(out: Path, index: int) -> dict[str, Any] | None:
-    """Run ``index``'s result.json (written last, so the run is complete), or None."""
-    path = out / "runs" / f"{index:03d}" / "result.json"
-    try:
-        data = json.loads(path.read_text())
-    except (OSError, ValueError):
-        return None
-    return data if isinstance(data, dict) and isinstance(data.get("final"), dict) else None
 
 
 def _summarize_into(out: Path, name: str, results: list[dict[str, Any]]) -> dict[str, Any]:

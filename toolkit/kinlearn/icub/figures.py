@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from kinlearn.experiment.report import save_figure as _save
+from kinlearn.experiment.report import save_figure
 
 
 def read_curve(path: Path) -> dict[str, np.ndarray]:
@@ -86,7 +86,7 @@ def make_figures(out: Path, run: int = 0) -> list[Path]:
         fig.suptitle(f"{sc['name']} ({sc['perception']['mode']} perception): asterisk, "
                      "learning off (thesis Fig. 9.6)", fontsize=10, y=1.06)
         path = fig_dir / "asterisk.png"
-        _save(fig, path)
+        save_figure(fig, path)
         plt.close(fig)
         paths.append(path)
     fig, ax = plt.subplots(figsize=(6.5, 3.8))
@@ -105,7 +105,7 @@ def make_figures(out: Path, run: int = 0) -> list[Path]:
     ax.set_title(f"{sc['name']} ({sc['perception']['mode']} perception): asterisk tests "
                  "(thesis Fig. 9.5)", fontsize=10)
     path = fig_dir / "curve.png"
-    _save(fig, path)
+    save_figure(fig, path)
     plt.close(fig)
     paths.append(path)
     return paths

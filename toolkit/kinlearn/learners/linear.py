@@ -46,6 +46,23 @@ class LinearParams:
             raise ValueError(f"min_excitation must be >= 0 [rad/s], got {self.min_excitation}")
 
 
+def _step_or_keep(beta: FloatArray, P: FloatArray, u: FloatArray, y: FloatArray, *,
+                  forgetting: float, trace_max: float | None = None,
+                  eig_max: float = 0.0) -> bool:
+    """One RLS step on ``beta``, ``P`` in place; False, with both as they were, if the step
+    left an inf or NaN (a finite sample so large that it overflows)."""
+    beta0, P0 = beta.copy(), P.copy()
+    with np.errstate(over="ignore", invalid="ignore"):   # an overflow is undone below
+        rls_update(beta, P, u, y, forgetting=forgetting, trace_max=trace_max)
+    if eig_max > 0 and forgetting < 1.0:
+        bound_eigenvalues(P, eig_max)
+    total = float(beta.sum()) + float(P.sum())
+    if total - total == 0.0:
+        return True
+    beta[...], P[...] = beta0, P0
+    return False
+
+
 class LinearJacobian:
     """One global RLS model: dx ~= beta^T dq, so J = beta^T (no intercept)."""
 
@@ -65,15 +82,9 @@ class LinearJacobian:
             excitation = np.linalg.norm(sample.dq)
         if excitation < self.params.min_excitation:
             return
-        beta0, P0 = self.beta.copy(), self.P.copy()
-        with np.errstate(over="ignore", invalid="ignore"):   # an overflow is refused below
-            rls_update(self.beta, self.P, sample.dq, sample.dx,
-                       forgetting=self.params.forgetting, trace_max=self.trace_max)
-        if self.params.eig_max > 0 and self.params.forgetting < 1.0:
-            bound_eigenvalues(self.P, self.params.eig_max)
-        total = float(self.beta.sum()) + float(self.P.sum())
-        if total - total != 0.0:  # an inf or NaN anywhere (an overflow of a huge sample)
-            self.beta, self.P = beta0, P0
+        if not _step_or_keep(self.beta, self.P, sample.dq, sample.dx,
+                             forgetting=self.params.forgetting, trace_max=self.trace_max,
+                             eig_max=self.params.eig_max):
             with np.errstate(over="ignore"):
                 size = np.linalg.norm(sample.dx)
             raise ValueError(f"linear: the sample (|dq| {excitation:.3g}, |dx| {size:.3g}) "
@@ -123,13 +134,8 @@ class LinearRegressor:
                 overflows; the model is unchanged.
         """
         x, y = self.spec.check_sample(x, y, "the linear regressor")
-        beta0, P0 = self.beta.copy(), self.P.copy()
-        with np.errstate(over="ignore", invalid="ignore"):   # an overflow is refused below
-            rls_update(self.beta, self.P, np.append(x, 1.0), y,
-                       forgetting=self.params.forgetting)
-        total = float(self.beta.sum()) + float(self.P.sum())
-        if total - total != 0.0:  # an inf or NaN anywhere
-            self.beta, self.P = beta0, P0
+        if not _step_or_keep(self.beta, self.P, np.append(x, 1.0), y,
+                             forgetting=self.params.forgetting):
             raise ValueError("the linear regressor: the sample overflows the RLS update; "
                              "rejected, the model is unchanged")
 
