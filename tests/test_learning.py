@@ -337,3 +337,37 @@ def test_the_learner_handle_refuses_bad_samples_before_the_plugin_sees_them():
     assert seen == []
     learner.learn(good)
     assert seen == [good]
+
+
+def test_a_spec_with_periodic_coordinates_is_checked_saved_and_loaded(tmp_path):
+    import json
+
+    from kinlearn.learning.persistence import HEADER_KEY
+
+    with pytest.raises(ValueError, match="periodic needs n_task = 3 entries"):
+        LearnerSpec(3, 3, (-1.0,) * 3, (1.0,) * 3, periodic=(True, False))
+    assert LearnerSpec(3, 3, (-1.0,) * 3, (1.0,) * 3, periodic=(False,) * 3).periodic == ()
+    spec = LearnerSpec(3, 3, (-1.0,) * 3, (1.0,) * 3, 0, (True, False, False))
+    assert spec.is_periodic(0) and not spec.is_periodic(1)
+    learner = create("linear", spec)
+    save(learner, tmp_path / "m.npz")
+    assert read_header(tmp_path / "m.npz")["spec"]["periodic"] == [True, False, False]
+    assert load(tmp_path / "m.npz").spec == spec
+    # a file written before the field existed loads with no periodic coordinate
+    with np.load(tmp_path / "m.npz") as npz:
+        arrays = {k: npz[k] for k in npz.files}
+    header = json.loads(bytes(arrays[HEADER_KEY].tobytes()).decode())
+    del header["spec"]["periodic"]
+    arrays[HEADER_KEY] = np.frombuffer(json.dumps(header).encode(), dtype=np.uint8)
+    np.savez_compressed(tmp_path / "old.npz", **arrays)
+    assert load(tmp_path / "old.npz").spec.periodic == ()
+
+
+def test_the_egocentric_learner_is_told_which_coordinate_is_an_angle():
+    from kinlearn.experiment.setup import parts_of
+    from kinlearn.scenario import load_scenario
+
+    ego = parts_of(load_scenario("arm7-egocentric-linear"), 0)
+    assert ego.source.learner.spec.periodic == (True, False, False)
+    cart = parts_of(load_scenario("arm7-cartesian-linear"), 0)
+    assert cart.source.learner.spec.periodic == ()

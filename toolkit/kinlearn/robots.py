@@ -57,9 +57,11 @@ class Robot:
         """Centre of the joint ranges [rad]."""
         return 0.5 * (self.lower + self.upper)
 
-    def spec(self, n_task: int = 3, seed: int = 0) -> LearnerSpec:
-        """The learning problem for this chain."""
-        return LearnerSpec(self.n_joints, n_task, tuple(self.lower), tuple(self.upper), seed)
+    def spec(self, n_task: int = 3, seed: int = 0,
+             periodic: tuple[bool, ...] | None = None) -> LearnerSpec:
+        """The learning problem for this chain (``periodic``: the task map's periodic flags)."""
+        return LearnerSpec(self.n_joints, n_task, tuple(self.lower), tuple(self.upper), seed,
+                           tuple(periodic or ()))
 
     def clip(self, q: FloatArray) -> FloatArray:
         """Q clipped to the joint limits."""

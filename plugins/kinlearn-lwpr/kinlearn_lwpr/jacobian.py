@@ -10,6 +10,10 @@
 Inputs are normalized joints q~ = (q - lower) / (upper - lower) (then divided
 by ``norm_in``), so init_D is in units of 1 / (joint range)^2; with
 ``joint_units="rad"`` they are q - lower in radians (the LWPR library's default).
+
+A task coordinate that is an angle (``spec.periodic``, the egocentric phi) is learned by
+each RF on its own branch in zeroth order (:mod:`kinlearn_lwpr.periodic`); the first-order
+samples' dx are already the short way round.
 """
 
 from __future__ import annotations
@@ -22,6 +26,12 @@ from kinlearn.learning import FloatArray, LearnerSpec, Sample
 from kinlearn_lwpr.model import LwprModel
 from kinlearn_lwpr.normalization import Normalization
 from kinlearn_lwpr.params import LwprParams
+
+
+def output_periods(spec: LearnerSpec, norm: Normalization) -> FloatArray:
+    """Per task coordinate, its period 2 pi in normalized output units (0: not periodic)."""
+    flags = np.array([spec.is_periodic(i) for i in range(spec.n_task)], dtype=bool)
+    return np.where(flags, 2.0 * np.pi / norm.scale_out, 0.0)
 
 
 class LwprJacobian:
@@ -41,7 +51,8 @@ class LwprJacobian:
                                              params.joint_units)
         joint_range = self.norm.inputs(spec.upper) - self.norm.inputs(spec.lower)
         self.model = LwprModel(spec.n_joints, spec.n_task, params,
-                               centered=not self.first_order, input_range=joint_range)
+                               centered=not self.first_order, input_range=joint_range,
+                               periods=output_periods(spec, self.norm))
 
     # learning -----------------------------------------------------------------------------
     def learn(self, sample: Sample) -> None:

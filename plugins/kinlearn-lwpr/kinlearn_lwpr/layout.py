@@ -103,7 +103,8 @@ WT_DDWDMDM = 2
 WT_DDJ2DMDM = 3
 N_WT = 4
 
-# cfg: (N_CFG,) float64 -- the parameters as the compiled code reads them.
+# cfg: (N_CFG + n_out,) float64 -- the parameters as the compiled code reads them, then
+# the period of each output (C_PERIOD + d; 0: not periodic).
 C_W_GEN = 0
 C_W_PRUNE = 1
 C_PENALTY = 2
@@ -123,6 +124,7 @@ C_CUTOFF = 15       # prediction cutoff
 C_INIT_NREG = 16    # projections of a new RF (from init_D)
 C_RELATIVE = 17     # 1: the cutoff is relative to the query's largest trustworthy activation
 N_CFG = 18
+C_PERIOD = N_CFG  # the period of output d at C_PERIOD + d (normalized units; 0: none)
 
 GAUSSIAN = 0
 BISQUARE = 1

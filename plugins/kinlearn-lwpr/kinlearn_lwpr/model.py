@@ -45,9 +45,18 @@ def initial_projections(params: LwprParams, n: int) -> int:
     return 1 if n == 1 else min(max(params.init_projections, 2), n)
 
 
-def config_vector(params: LwprParams, centered: bool, n: int) -> FloatArray:
-    """The parameters as the compiled kernels read them (indices in :mod:`layout`)."""
-    cfg = np.zeros(L.N_CFG)
+def config_vector(params: LwprParams, centered: bool, n: int,
+                  periods: FloatArray | None = None) -> FloatArray:
+    """The parameters as the compiled kernels read them (indices in :mod:`layout`).
+
+    ``periods``: per output, the period of a periodic output in normalized units (0: not
+    periodic; None: no output is). Only centered (zeroth-order) models use them.
+    """
+    per = np.zeros(0) if periods is None else np.asarray(periods, dtype=np.float64).reshape(-1)
+    if np.any(per < 0) or not np.all(np.isfinite(per)):
+        raise ValueError(f"LWPR output periods must be finite and >= 0, got {per.tolist()}")
+    cfg = np.zeros(L.N_CFG + per.shape[0])
+    cfg[L.C_PERIOD:] = per
     cfg[L.C_INIT_NREG] = initial_projections(params, n)
     cfg[L.C_W_GEN] = params.w_gen
     cfg[L.C_W_PRUNE] = params.w_prune
@@ -120,14 +129,24 @@ class LwprModel:
             (zeroth order, regression); False for models through the origin (first order).
         input_range: range of each input in kernel units, (n_in,), to which ``min_D``
             is relative (None: 1, min_D in kernel units).
+        periods: per output, the period of an output that is an angle (normalized units; 0:
+            not periodic; None: none is). A centered model learns such an output on each RF's
+            own branch: a target is moved by whole periods to within half a period of the RF's
+            intercept, and predictions blend the RFs on one branch (see
+            :mod:`kinlearn_lwpr.update`, :mod:`kinlearn_lwpr.prediction`).
     """
 
     def __init__(self, n_in: int, n_out: int, params: LwprParams, *, centered: bool = True,
-                 input_range: FloatArray | None = None) -> None:
+                 input_range: FloatArray | None = None,
+                 periods: FloatArray | None = None) -> None:
         self.n_in = n_in
         self.n_out = n_out
         self.params = params
-        self.cfg = config_vector(params, centered, n_in)
+        if periods is None:
+            periods = np.zeros(n_out)
+        if np.asarray(periods).shape != (n_out,):
+            raise ValueError(f"LWPR: periods need {n_out} entries, got {np.shape(periods)}")
+        self.cfg = config_vector(params, centered, n_in, periods)
         self.init = initial_metric(params, n_in, input_range)
         self.store = RFStore(n_in, n_out)
         self.work = Workspace(n_in, n_out, self.store.capacity)

@@ -13,6 +13,10 @@ conf = sqrt(|sum_k w_k sigma_k^2 + sum_k w_k yhat_k^2 - sum_k w_k yhat^2|) / sum
 Jacobian of the prediction with respect to the kernel input, the weights'
 derivative included: dyhat/dx = (sum_k w_k b_k + sum_k yhat_k dw_k/dx - yhat sum_k dw_k/dx)
 / sum_k w_k, with b_k the slope of the local model and dw_k/dx = 2 w'(q) D_k (x - c_k).
+
+An output that is an angle (a period in ``cfg``) blends the RFs' yhat_k on the branch of the
+first trustworthy RF and reports the prediction in [-period / 2, period / 2)
+(:mod:`kinlearn_lwpr.periodic`).
 """
 
 from __future__ import annotations
@@ -28,6 +32,7 @@ from kinlearn_lwpr.layout import (
     C_CUTOFF,
     C_DIAG_ONLY,
     C_KERNEL,
+    C_PERIOD,
     C_RELATIVE,
     D_METRIC,
     K_DDIAG,
@@ -46,6 +51,7 @@ from kinlearn_lwpr.layout import (
     WV_TMP,
     WV_XMZ,
 )
+from kinlearn_lwpr.periodic import canonical, on_branch
 from kinlearn_lwpr.prefetch import prefetch_query
 from kinlearn_lwpr.projection import ensure_slope, project, projections_in_use
 
@@ -115,6 +121,8 @@ def predict(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.nd
     s = wv[WV_S]
     tmp = wv[WV_TMP]
     for d in range(out.shape[0]):
+        period = cfg[C_PERIOD + d] if centered else 0.0
+        ref = np.nan
         sum_w = 0.0
         sum_wy = 0.0
         sum_wyy = 0.0
@@ -143,16 +151,21 @@ def predict(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.nd
                 sigma2 = (proj[d, k, jl, SUM_E_CV2] / (proj[d, k, jl, SUM_W] - scal[d, k, SSP])
                           * (1.0 + w * ss))
                 sum_conf += w * sigma2
-                sum_wyy += w * yk * yk
             else:
                 ensure_slope(proj, rfvec, scal, d, k, n)
                 for i in range(n):
                     yk += rfvec[d, k, SLOPE, i] * xmz[i]
+            if period > 0.0:
+                if sum_w == 0.0:
+                    ref = yk
+                yk = on_branch(yk, ref, period)
+            if with_conf:
+                sum_wyy += w * yk * yk
             sum_wy += w * yk
             sum_w += w
         if sum_w > 0.0:
             yp = sum_wy / sum_w
-            out[d, 0] = yp
+            out[d, 0] = canonical(yp, period)
             if with_conf:
                 out[d, 1] = np.sqrt(abs(sum_conf + sum_wyy - sum_wy * yp)) / sum_w
             else:
@@ -199,7 +212,10 @@ def jacobian(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.n
     ddx = wv[WV_DDX]
     sum_dw = wv[WV_SUM_DW]
     acc = wv[WV_ACC]
+    centered = cfg[C_CENTERED] != 0.0
     for d in range(y_out.shape[0]):
+        period = cfg[C_PERIOD + d] if centered else 0.0
+        ref = np.nan
         sum_w = 0.0
         sum_wy = 0.0
         for i in range(n):
@@ -219,6 +235,10 @@ def jacobian(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.n
             yk = scal[d, k, BETA0]
             for i in range(n):
                 yk += rfvec[d, k, SLOPE, i] * (z[i] - rfvec[d, k, MEAN_X, i])
+            if period > 0.0:
+                if sum_w == 0.0:
+                    ref = yk
+                yk = on_branch(yk, ref, period)
             if diag_only:
                 for i in range(n):
                     ddx[i] = kern[d, K_DDIAG, i, k] * dx[i]
@@ -237,7 +257,7 @@ def jacobian(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.n
             sum_w += w
         if sum_w > 0.0:
             yp = sum_wy / sum_w
-            y_out[d] = yp
+            y_out[d] = canonical(yp, period)
             for i in range(n):
                 J_out[d, i] = (acc[i] - yp * sum_dw[i]) / sum_w
         else:

@@ -4,7 +4,8 @@ For each output d independently: every RF activated above 0.001 updates its
 means, its PLS regression, its distance metric (``update_D``) and possibly its
 number of projections, then its data count and forgetting factor; afterwards
 one RF is created (max activation <= w_gen) or pruned (two activations >
-w_prune).
+w_prune). An output that is an angle (a period in ``cfg``) is learned by each RF on its own
+branch (:mod:`kinlearn_lwpr.periodic`).
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from kinlearn_lwpr.layout import (
     C_META,
     C_META_RATE,
     C_PENALTY,
+    C_PERIOD,
     C_TAU_LAMBDA,
     C_UPDATE_D,
     C_W_GEN,
@@ -48,6 +50,7 @@ from kinlearn_lwpr.layout import (
     WV_XMZ,
     WV_YTARGET,
 )
+from kinlearn_lwpr.periodic import on_branch
 from kinlearn_lwpr.prefetch import prefetch_rf
 from kinlearn_lwpr.projection import ensure_slope
 from kinlearn_lwpr.statistics import update_means, update_regression
@@ -167,6 +170,7 @@ def learn_sample(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: 
     biggest = 0
     for d in range(n_out):
         yd = y[d]
+        period = cfg[C_PERIOD + d] if centered else 0.0
         w_max = 0.0
         w_sec = 0.0
         i_max = -1
@@ -193,11 +197,15 @@ def learn_sample(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: 
                 continue
             offset(kern, d, k, z, dx)
             scal[d, k, W_LAST] = w
-            ymz = update_means(rfvec, proj, scal, d, k, u, yd, w, centered, xmz)
+            yd_k = on_branch(yd, scal[d, k, BETA0], period)
+            ymz = update_means(rfvec, proj, scal, d, k, u, yd_k, w, centered, xmz)
             yp_k, e_cv_k, e_k = update_regression(proj, scal, d, k, xmz, ymz, w, s, xres, e_cv,
                                                   ytarget, tmp, n_c)
             if scal[d, k, TRUST] != 0.0:
-                yp += w * (yp_k + scal[d, k, BETA0])
+                pk = yp_k + scal[d, k, BETA0]
+                if yd_k != yd:
+                    pk -= yd_k - yd   # the RF's prediction on the sample's branch
+                yp += w * pk
                 sum_w += w
             if update_d:
                 update_distance_metric(kern, metric, proj, scal, d, k, w, dwdq, ddwdqdq,

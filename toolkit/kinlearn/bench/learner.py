@@ -60,7 +60,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         robot = load_robot(args.robot or "arm7")
         tk = TaskKinematics.of(robot, args.task_space or "cartesian")
 
-    spec = robot.spec(n_task=tk.dim, seed=args.seed)
+    spec = robot.spec(n_task=tk.dim, seed=args.seed, periodic=tk.task_map.periodic)
     learner = create(args.name, spec, **params)
     total = args.warmup + args.samples * args.repeats
     stream = kinematic_stream(TaskPositions(tk), spec, total, seed=args.seed + 1)

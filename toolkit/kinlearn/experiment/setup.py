@@ -56,7 +56,8 @@ def source_of(sc: Scenario, robot: Robot, n_task: int, seed: int,
     """The Jacobian source: analytic, or a learner built from ``learner.name/params``.
 
     ``periodic`` marks task coordinates that are angles modulo 2 pi (the task map's): the
-    samples difference them across the branch cut correctly.
+    samples difference them across the branch cut correctly, and the learner's spec carries
+    them (a zeroth-order learner regresses such a coordinate itself).
     """
     if sc.learner.name == "analytic":
         return AnalyticSource()
@@ -64,7 +65,8 @@ def source_of(sc: Scenario, robot: Robot, n_task: int, seed: int,
         learner = _saved_learner(sc, robot, n_task)
     else:
         try:
-            learner = create(sc.learner.name, robot.spec(n_task=n_task, seed=seed),
+            learner = create(sc.learner.name,
+                             robot.spec(n_task=n_task, seed=seed, periodic=periodic),
                              **sc.learner.params)
         except ConfigError as exc:   # e.g. a parameter that does not fit this robot
             raise learner_params_error(exc, sc.learner.params,

@@ -73,6 +73,7 @@ def header_of(learner: Learner) -> dict[str, Any]:
             "joint_lower": list(spec.joint_lower),
             "joint_upper": list(spec.joint_upper),
             "seed": spec.seed,
+            "periodic": list(spec.periodic),
         },
     }
 

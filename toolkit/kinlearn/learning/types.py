@@ -72,6 +72,11 @@ class LearnerSpec:
         joint_lower: lower joint limits [rad], shape (n,).
         joint_upper: upper joint limits [rad], shape (n,).
         seed: seed of every random choice the learner makes.
+        periodic: per task coordinate, whether it is an angle modulo 2 pi (the task map's
+            ``periodic``, e.g. the egocentric horizontal angle); empty: none is. A sample's
+            ``dx`` is already the short way round; its ``x`` holds such a coordinate in
+            [-pi, pi), so it jumps by 2 pi across the branch cut, and a learner that regresses
+            x itself (zeroth order) has to take that into account.
     """
 
     n_joints: int
@@ -79,6 +84,7 @@ class LearnerSpec:
     joint_lower: tuple[float, ...]
     joint_upper: tuple[float, ...]
     seed: int = 0
+    periodic: tuple[bool, ...] = ()
 
     def __post_init__(self) -> None:
         lo = tuple(float(v) for v in np.asarray(self.joint_lower, dtype=float).reshape(-1))
@@ -91,6 +97,15 @@ class LearnerSpec:
             )
         if not all(h > low for low, h in zip(lo, hi)):
             raise ValueError(f"every joint_upper must exceed joint_lower: {lo} vs {hi}")
+        flags = tuple(bool(b) for b in (self.periodic or ()))
+        if flags and len(flags) != self.n_task:
+            raise ValueError(f"periodic needs n_task = {self.n_task} entries (or none), "
+                             f"got {len(flags)}: {self.periodic!r}")
+        object.__setattr__(self, "periodic", flags if any(flags) else ())
+
+    def is_periodic(self, i: int) -> bool:
+        """Whether task coordinate ``i`` is an angle modulo 2 pi."""
+        return bool(self.periodic) and self.periodic[i]
 
     @property
     def lower(self) -> FloatArray:
