@@ -92,3 +92,17 @@ def test_first_order_ignores_the_flag():
     a, b = _learner(True, "first"), _learner(False, "first")
     for key, value in a.get_state().items():
         np.testing.assert_array_equal(value, b.get_state()[key])
+
+
+def test_the_kits_angle_check_fails_a_learner_blind_to_the_flag():
+    """The conformance kit's angle check can fail: LWPR with the flag hidden from it does."""
+    import dataclasses
+
+    from kinlearn.testing import ConformanceError, iter_checks
+    from kinlearn_lwpr import plugin
+
+    blind = dataclasses.replace(
+        plugin, create=lambda spec, p: plugin.create(dataclasses.replace(spec, periodic=()), p))
+    check = next(c for c in iter_checks(blind) if c.name.endswith("angle-coordinate"))
+    with pytest.raises(ConformanceError, match="branch cut"):
+        check()

@@ -35,6 +35,7 @@ class KitConfig:
         constant_tol: relative Frobenius error required on the constant Jacobian.
         planar_samples: samples of the planar2 stream.
         planar_tol: mean relative Frobenius error required on planar2 (local learners only).
+        angle_samples: samples of the check with a periodic task coordinate.
         test_points: random configurations the errors are averaged over.
     """
 
@@ -43,6 +44,7 @@ class KitConfig:
     constant_tol: float = 1e-6
     planar_samples: int = 5000
     planar_tol: float = 0.2
+    angle_samples: int = 3000
     test_points: int = 200
 
 
@@ -225,6 +227,33 @@ def iter_checks(plugin: LearnerPlugin, config: KitConfig | None = None) -> Itera
                       f"was learned and made the model non-finite ({broken or 'jacobian'}); "
                       "refuse such a sample with ValueError, leaving the model unchanged")
 
+    def angle_coordinate() -> None:
+        # x0 = wrap(a . q + b) is an angle (spec.periodic) that crosses the branch cut +-pi in
+        # the box; its Jacobian is the constant A there too. A first-order learner sees the short
+        # way round in dx anyway; one that regresses x must not fit the 2 pi jump
+        spec = LearnerSpec(2, 2, (-1.0, -1.0), (1.0, 1.0), 8, (True, False))
+        A = np.array([[2.5, 1.0], [0.4, -0.7]])
+        rng = np.random.default_rng(17)
+
+        def angle(q: np.ndarray) -> np.ndarray:
+            x = A @ q + np.array([0.5, 0.0])
+            x[0] = (x[0] + np.pi) % (2.0 * np.pi) - np.pi
+            return x
+
+        learner = _new(plugin, spec, cfg)
+        qs = rng.uniform(spec.lower, spec.upper, size=(cfg.angle_samples, 2))
+        dqs = rng.normal(scale=0.5, size=qs.shape)
+        learner.learn_many([Sample(q=q, dq=dq, x=angle(q), dx=A @ dq) for q, dq in zip(qs, dqs)])
+        tests = rng.uniform(0.9 * spec.lower, 0.9 * spec.upper, size=(400, 2))
+        err = np.array([relative_error(learner.jacobian(q), A) for q in tests])
+        near = np.array([abs(angle(q)[0]) > np.pi - 0.5 for q in tests])
+        at_cut, elsewhere = float(err[near].mean()), float(err[~near].mean())
+        if not at_cut <= 2.0 * elsewhere + 0.05:
+            _fail(f"{name}: next to the branch cut of a periodic task coordinate "
+                  f"(spec.periodic) the Jacobian's mean relative error is {at_cut:.3g}, against "
+                  f"{elsewhere:.3g} elsewhere (allowed: 2 x + 0.05); a learner that regresses x "
+                  "itself must take the angle modulo 2 pi")
+
     def validates_params() -> None:
         spec, _ = constant_problem()
         try:
@@ -283,6 +312,7 @@ def iter_checks(plugin: LearnerPlugin, config: KitConfig | None = None) -> Itera
     yield Check(f"{name}-state-roundtrip", state_roundtrip)
     yield Check(f"{name}-save-load", save_load)
     yield Check(f"{name}-survives-extreme-samples", survives_extreme_samples)
+    yield Check(f"{name}-angle-coordinate", angle_coordinate)
     yield Check(f"{name}-validates-params", validates_params)
     if plugin.create_regressor is not None:
         yield Check(f"{name}-regressor", regressor)
