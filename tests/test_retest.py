@@ -87,6 +87,34 @@ def test_init_from_checks_plugin_and_params(linear_results):
                                                          "protocol.train_steps": 0}), 0)
 
 
+def test_a_model_saved_without_the_periodic_flags_goes_on_with_the_task_spaces(tmp_path, capsys):
+    """An egocentric model saved before the flags existed takes phi's flag; its state is kept."""
+    from kinlearn.experiment.setup import parts_of
+    from kinlearn.learning import load
+    from kinlearn.learning.persistence import HEADER_KEY
+
+    out = tmp_path / "ego"
+    assert main(["run", "arm7-egocentric-linear", "--runs", "1", "--out", str(out), *FAST]) == 0
+    model = out / "runs" / "000" / "model.npz"
+    with np.load(model) as npz:
+        arrays = {k: npz[k] for k in npz.files}
+    header = json.loads(bytes(arrays[HEADER_KEY].tobytes()).decode())
+    assert header["spec"].pop("periodic") == [True, False, False]
+    arrays[HEADER_KEY] = np.frombuffer(json.dumps(header).encode(), dtype=np.uint8)
+    old = tmp_path / "old.npz"
+    np.savez_compressed(old, **arrays)
+    saved = load(old)
+    assert saved.spec.periodic == ()
+    capsys.readouterr()
+    sc = load_scenario("arm7-egocentric-linear", {"learner.init_from": str(old),
+                                                  "learner.params": {}, "protocol.train_steps": 0})
+    learner = parts_of(sc, 0).source.learner
+    assert learner.spec.periodic == (True, False, False)
+    for key, value in saved.get_state().items():
+        np.testing.assert_array_equal(learner.get_state()[key], value)
+    assert "goes on with the task space's [True, False, False]" in capsys.readouterr().err
+
+
 def test_retest_needs_saved_models(tmp_path):
     out = tmp_path / "ana"
     assert main(["run", "arm7-cartesian-analytic", "--runs", "1", "--out", str(out), *FAST]) == 0

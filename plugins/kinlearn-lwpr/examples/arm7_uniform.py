@@ -63,8 +63,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     robot = load_robot("arm7")
     tk = TaskKinematics.of(robot, args.task_space)
     rng = np.random.default_rng(args.seed)
-    learner = create("lwpr", robot.spec(n_task=tk.dim, seed=args.seed), init_D=args.init_D,
-                     mode=args.mode)
+    learner = create("lwpr", robot.spec(n_task=tk.dim, seed=args.seed,
+                                        periodic=tk.task_map.periodic),
+                     init_D=args.init_D, mode=args.mode)
     test_q = np.random.default_rng(10_000 + args.seed).uniform(
         robot.lower, robot.upper, size=(500, robot.n_joints))
     curve = []

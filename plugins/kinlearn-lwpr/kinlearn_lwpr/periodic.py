@@ -8,6 +8,11 @@ target is moved by whole periods to within half a period of the RF's intercept b
 learns it, and a prediction blends the RFs' predictions on one branch, the first trustworthy
 RF's. The derivative is the same on every branch, so the Jacobian needs nothing else.
 
+The reference is the RF's intercept (its weighted output mean), not its prediction at the
+sample: in the tail of an RF over a steep angle a target can land on the other branch. That is
+rare and carries little weight (a review counted 25 of 9,245 RF-sample pairs on the egocentric
+arm, all with small activations).
+
 With period 0 (the output is not periodic) every function returns its input unchanged, bit
 for bit.
 """
@@ -38,4 +43,7 @@ def canonical(y: float, period: float) -> float:
     half = 0.5 * period
     if -half <= y < half:
         return y
-    return (y + half) % period - half
+    r = (y + half) % period - half
+    if r >= half:   # rounding: y just below -half can land on +half
+        r -= period
+    return r

@@ -151,6 +151,8 @@ def predict(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.nd
                 sigma2 = (proj[d, k, jl, SUM_E_CV2] / (proj[d, k, jl, SUM_W] - scal[d, k, SSP])
                           * (1.0 + w * ss))
                 sum_conf += w * sigma2
+                if period == 0.0:
+                    sum_wyy += w * yk * yk
             else:
                 ensure_slope(proj, rfvec, scal, d, k, n)
                 for i in range(n):
@@ -159,8 +161,8 @@ def predict(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: np.nd
                 if sum_w == 0.0:
                     ref = yk
                 yk = on_branch(yk, ref, period)
-            if with_conf:
-                sum_wyy += w * yk * yk
+                if with_conf:
+                    sum_wyy += w * yk * yk
             sum_wy += w * yk
             sum_w += w
         if sum_w > 0.0:

@@ -50,7 +50,7 @@ from kinlearn_lwpr.layout import (
     WV_XMZ,
     WV_YTARGET,
 )
-from kinlearn_lwpr.periodic import on_branch
+from kinlearn_lwpr.periodic import canonical, on_branch
 from kinlearn_lwpr.prefetch import prefetch_rf
 from kinlearn_lwpr.projection import ensure_slope
 from kinlearn_lwpr.statistics import update_means, update_regression
@@ -220,7 +220,7 @@ def learn_sample(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: 
             # the slope queries need, computed while the RF is in cache
             ensure_slope(proj, rfvec, scal, d, k, n_c)
 
-        out[d, 0] = yp / sum_w if sum_w > 0.0 else 0.0
+        out[d, 0] = canonical(yp / sum_w, period) if sum_w > 0.0 else 0.0
         out[d, 1] = w_max
         if w_max <= w_gen:
             template = -1

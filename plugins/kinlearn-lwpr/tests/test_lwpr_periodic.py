@@ -54,6 +54,8 @@ def test_on_branch_and_canonical():
     assert canonical(math.pi, 2 * math.pi) == pytest.approx(-math.pi)
     assert canonical(1.25, 2 * math.pi) == 1.25
     assert canonical(7.0, 0.0) == 7.0
+    below = np.nextafter(-math.pi, -np.inf)                   # rounds onto +pi in the modulo
+    assert -math.pi <= canonical(below, 2 * math.pi) < math.pi
 
 
 def test_periodic_output_has_the_true_slope_across_the_cut(learners):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -11,7 +13,7 @@ from kinlearn.errors import ConfigError
 from kinlearn.experiment.samples import SampleBuilder
 from kinlearn.experiment.sources import AnalyticSource, JacobianSource, LearnedSource
 from kinlearn.kinematics import TaskKinematics
-from kinlearn.learning import Learner, create, load, read_header
+from kinlearn.learning import Learner, create, load, params_to_dict, read_header
 from kinlearn.robots import Robot, from_urdf, load_robot
 from kinlearn.scenario import Scenario, check_model_header, learner_params_error
 from kinlearn.tasks import TaskStream, test_set
@@ -62,7 +64,7 @@ def source_of(sc: Scenario, robot: Robot, n_task: int, seed: int,
     if sc.learner.name == "analytic":
         return AnalyticSource()
     if sc.learner.init_from:
-        learner = _saved_learner(sc, robot, n_task)
+        learner = _with_periodic(_saved_learner(sc, robot, n_task), periodic)
     else:
         try:
             learner = create(sc.learner.name,
@@ -76,6 +78,24 @@ def source_of(sc: Scenario, robot: Robot, n_task: int, seed: int,
                             min_error=sc.protocol.sample_min_error,
                             periodic=periodic)
     return LearnedSource(learner, builder)
+
+
+def _with_periodic(learner: Learner, periodic: tuple[bool, ...] | None) -> Learner:
+    """``learner`` with the task map's periodic flags in its spec (its learned state kept).
+
+    A model saved before the flags existed (or in another space) has none; it goes on learning
+    with the task map's, and a notice says so.
+    """
+    flags = tuple(bool(b) for b in (periodic or ()))
+    if tuple(learner.spec.periodic) == (flags if any(flags) else ()):
+        return learner
+    spec = dataclasses.replace(learner.spec, periodic=flags)
+    rebuilt = create(learner.name, spec, **params_to_dict(learner.params))
+    rebuilt.set_state(learner.get_state())
+    print(f"notice: the model of learner.init_from has periodic task coordinates "
+          f"{list(learner.spec.periodic)}; it goes on with the task space's {list(spec.periodic)}",
+          file=sys.stderr)
+    return rebuilt
 
 
 def _saved_learner(sc: Scenario, robot: Robot, n_task: int) -> Learner:

@@ -59,9 +59,13 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
 
 
 def header_of(learner: Learner) -> dict[str, Any]:
-    """The JSON header saved with a model."""
+    """The JSON header saved with a model.
+
+    ``spec.periodic`` is written only when a coordinate is periodic, so that a model of a space
+    without angles reads as before (and in toolkits older than the field).
+    """
     spec = learner.spec
-    return {
+    header = {
         "format": FORMAT,
         "plugin": learner.name,
         "version": learner.version,
@@ -73,9 +77,11 @@ def header_of(learner: Learner) -> dict[str, Any]:
             "joint_lower": list(spec.joint_lower),
             "joint_upper": list(spec.joint_upper),
             "seed": spec.seed,
-            "periodic": list(spec.periodic),
         },
     }
+    if spec.periodic:
+        header["spec"]["periodic"] = list(spec.periodic)
+    return header
 
 
 def save(learner: Learner, path: str | os.PathLike[str], *, extra: dict[str, Any] | None = None,

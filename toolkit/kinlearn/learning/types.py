@@ -97,7 +97,7 @@ class LearnerSpec:
             )
         if not all(h > low for low, h in zip(lo, hi)):
             raise ValueError(f"every joint_upper must exceed joint_lower: {lo} vs {hi}")
-        flags = tuple(bool(b) for b in (self.periodic or ()))
+        flags = tuple(bool(b) for b in np.asarray(self.periodic, dtype=bool).reshape(-1))
         if flags and len(flags) != self.n_task:
             raise ValueError(f"periodic needs n_task = {self.n_task} entries (or none), "
                              f"got {len(flags)}: {self.periodic!r}")
