@@ -169,6 +169,38 @@ def test_learner_set_rebuilds_each_model_with_other_params_and_its_state(linear_
     assert json.loads(out.read_text())["learner_params"] == {"forgetting": 0.9}
     # the saved models themselves are untouched
     assert retest(linear_results, [7])["rows"] == base["rows"]
+    # what the test runs: the model rebuilt with the new params and the saved state
+    from kinlearn.experiment.retest import with_params
+    from kinlearn.learning import load
+
+    model = linear_results / "runs" / "000" / "model.npz"
+    rebuilt = load(with_params(model, {"forgetting": 0.9}, tmp_path / "rebuilt.npz"))
+    saved = load(model)
+    assert rebuilt.params.forgetting == 0.9 and saved.params.forgetting != 0.9
+    for key, value in saved.get_state().items():
+        np.testing.assert_array_equal(rebuilt.get_state()[key], value)
+
+
+def test_retest_refuses_set_overrides_of_what_it_fixes(linear_results):
+    for key, value in (("protocol.test_seed", 5), ("learner.params.forgetting", 0.5),
+                       ("learner.init_from", "/nonexistent.npz"), ("protocol.train_steps", 10)):
+        with pytest.raises(ConfigError, match=f"--set {key}: kinlearn retest fixes it"):
+            retest(linear_results, [7], overrides={key: value})
+
+
+def test_a_relative_init_from_is_kept_absolute_in_the_results_folder(linear_results, tmp_path,
+                                                                     monkeypatch):
+    import shutil
+
+    shutil.copy(linear_results / "runs" / "000" / "model.npz", tmp_path / "m.npz")
+    monkeypatch.chdir(tmp_path)
+    out = tmp_path / "rel"
+    assert main(["run", "arm7-cartesian-linear", "--runs", "1", "--out", str(out),
+                 "--set", "learner.init_from=m.npz", "--set", "learner.params={}", *FAST]) == 0
+    text = (out / "scenario.yaml").read_text()
+    assert str(tmp_path / "m.npz") in text
+    monkeypatch.chdir(linear_results)          # elsewhere: the folder still names its model
+    assert len(retest(out)["rows"]) == 1
 
 
 def test_after_runs_1_into_a_two_run_folder_figures_and_retest_cover_the_summarized_run(

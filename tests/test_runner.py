@@ -104,6 +104,47 @@ def test_an_interrupt_of_the_worker_pool_keeps_the_runs_it_finished(tmp_path, mo
     assert (out / "figures" / "final_boxplots.png").is_file()
 
 
+def test_a_failing_or_terminated_single_worker_run_keeps_the_runs_it_finished(tmp_path,
+                                                                              monkeypatch):
+    """One worker: a run that raises, or SIGTERM, still summarizes the finished runs."""
+    import os
+    import signal
+
+    import kinlearn.experiment.runner as runner
+
+    real = runner.execute_run
+    for how in ("error", "sigterm"):
+        calls = []
+
+        def second_run_fails(sc_dict, index, out, queue=None, how=how):
+            calls.append(index)
+            if len(calls) == 2:
+                if how == "sigterm":
+                    os.kill(os.getpid(), signal.SIGTERM)   # handled as Ctrl-C by the runner
+                raise RuntimeError("a plugin broke")
+            return real(sc_dict, index, out, queue)
+
+        monkeypatch.setattr(runner, "execute_run", second_run_fails)
+        out = tmp_path / how
+        if how == "error":
+            with pytest.raises(RuntimeError, match="a plugin broke"):
+                main(["run", "arm7-cartesian-linear", "--runs", "3", "--out", str(out), *FAST])
+        else:
+            assert main(["run", "arm7-cartesian-linear", "--runs", "3", "--out", str(out),
+                         *FAST]) == 130
+        summary = json.loads((out / "summary.json").read_text())
+        assert [r["seed"] for r in summary["runs"]] == [0], how
+
+
+def test_an_uninstalled_learner_is_refused_before_anything_is_written(tmp_path, capsys):
+    out = tmp_path / "typo"
+    assert main(["run", "arm7-cartesian-linear", "--set", "learner.name=lwpr_typo",
+                 "--out", str(out), *FAST]) == 2
+    err = capsys.readouterr().err
+    assert "learner.name = 'lwpr_typo'" in err and "did you mean 'lwpr'" in err
+    assert not out.exists()
+
+
 def test_corrupt_files_in_a_results_folder_are_clear_errors_or_rerun(tmp_path, capsys):
     out = tmp_path / "res"
     assert main(["run", "arm7-cartesian-linear", "--runs", "2", "--out", str(out), *FAST]) == 0

@@ -329,7 +329,8 @@ def load_scenario(name_or_path: str, overrides: dict[str, Any] | None = None) ->
 
     A relative ``learner.init_from`` written in the file is looked up in the file's folder
     first, then in the current directory; one given in ``overrides`` is relative to the
-    current directory. The model it names must exist and agree with the scenario.
+    current directory. Either way the scenario holds it as an absolute path. The model it names
+    must exist and agree with the scenario.
 
     Raises:
         ConfigError: naming the file, the dotted key, the value and what was expected.
@@ -342,10 +343,20 @@ def load_scenario(name_or_path: str, overrides: dict[str, Any] | None = None) ->
     for key, value in (overrides or {}).items():
         _set_dotted(data, key, value)
         source = f"{path} (with --set overrides)"
+    _absolute_init_from(data)
     sc = scenario_from_dict(data, source=source)
     if sc.learner.init_from:
         check_init_from(sc, source=source)
     return sc
+
+
+def _absolute_init_from(data: dict[str, Any]) -> None:
+    """A ``learner.init_from`` still relative is relative to the current directory: made absolute,
+    so that a results folder's scenario.yaml names the same model from anywhere."""
+    learner = data.get("learner")
+    init = learner.get("init_from") if isinstance(learner, dict) else None
+    if isinstance(init, str) and init and not Path(init).is_absolute():
+        learner["init_from"] = str(Path(init).resolve())
 
 
 def _resolve_init_from(data: dict[str, Any], path: Path) -> None:

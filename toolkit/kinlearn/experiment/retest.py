@@ -99,16 +99,29 @@ def retest(results: str | Path, test_seeds: Sequence[int] | None = None, *,
     if not scenario_file.is_file():
         raise ConfigError(f"{folder}: no scenario.yaml; not a kinlearn results folder",
                           source=str(folder), field="scenario.yaml")
+    fixed = sorted(k for k in (overrides or {})
+                   if k.startswith("learner.") or k in ("protocol.train_steps",
+                                                        "protocol.test_seed"))
+    if fixed:
+        raise ConfigError(f"--set {fixed[0]}: kinlearn retest fixes it (the saved models are "
+                          "tested, learning off); use --test-seed for the test set and "
+                          "--learner-set for a model's parameters", source="<command line>",
+                          field="--set", value=fixed[0],
+                          expected="a field other than learner.*, protocol.train_steps and "
+                                   "protocol.test_seed")
     raw = read_yaml(scenario_file)
     if "experiment" in raw:
         raise ConfigError(f"{scenario_file}: experiment {raw['experiment']!r}; kinlearn retest "
                           "tests the arm scenarios' saved models on other test sets, this is "
                           "not one of them", source=str(scenario_file), field="experiment",
                           value=raw["experiment"], expected="an arm scenario's results folder")
-    own = load_scenario(str(scenario_file))   # a broken scenario.yaml is reported as such
+    models = saved_models(folder)
+    # a broken scenario.yaml is reported as such; the folder's own init_from (if any) is not
+    # needed: each run's saved model replaces it
+    own = load_scenario(str(scenario_file), {"learner.init_from": str(models[0][1]),
+                                             "learner.params": {}})
     if not test_seeds:
         test_seeds = [own.protocol.test_seed]
-    models = saved_models(folder)
     if runs is None and (folder / "summary.json").is_file():
         runs = summarized_runs(read_summary(folder))  # None for an older summary
     if runs is not None:

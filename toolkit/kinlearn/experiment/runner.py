@@ -114,6 +114,7 @@ def run_scenario(sc: Scenario, out: Path, *, workers: int = 1, progress: bool = 
     if out.exists() and not out.is_dir():
         raise ConfigError(f"--out {out}: exists and is not a folder", source="<command line>",
                           field="--out", value=str(out), expected="a folder (new or a results folder)")
+    require_plugin(sc)
     out.mkdir(parents=True, exist_ok=True)
     scenario_text = yaml_text(resolved(sc))
     previous = out / "scenario.yaml"
@@ -139,22 +140,27 @@ def run_scenario(sc: Scenario, out: Path, *, workers: int = 1, progress: bool = 
     sc_dict = _as_dict(sc)
     results = dict(done)
     interrupted = False
+    failure: Exception | None = None
     try:
-        if backend == "ray" and todo:
-            results.update(_ray(sc_dict, todo, out, workers, bar, n_phases))
-        elif workers <= 1 or len(todo) <= 1:
-            for i in todo:
-                results[i] = execute_run(sc_dict, i, str(out), _Direct(bar, i))
-        else:
-            results.update(_parallel(sc_dict, todo, out, workers, bar))
+        with sigterm_as_interrupt():   # a terminated run summarizes what finished, as Ctrl-C
+            if backend == "ray" and todo:
+                results.update(_ray(sc_dict, todo, out, workers, bar, n_phases))
+            elif workers <= 1 or len(todo) <= 1:
+                for i in todo:
+                    results[i] = execute_run(sc_dict, i, str(out), _Direct(bar, i))
+            else:
+                results.update(_parallel(sc_dict, todo, out, workers, bar))
     except KeyboardInterrupt:
         interrupted = True
-        # the runs that finished before the interrupt are on disk (result.json is written
-        # last), whichever worker or backend ran them
-        results.update({i: r for i, r in completed_runs(out).items()
-                        if i < sc.runs and i not in results})
+    except Exception as exc:  # noqa: BLE001 - re-raised below, after the summary
+        failure = exc
     finally:
         bar.close()
+    if interrupted or failure is not None:
+        # the runs that finished before the interrupt or the failure are on disk (result.json
+        # is written last), whichever worker or backend ran them
+        results.update({i: r for i, r in completed_runs(out).items()
+                        if i < sc.runs and i not in results})
     ordered = [results[i] for i in sorted(results)]
     summary = summarize(sc.name, ordered)
     write_json(out / "summary.json", summary)
@@ -169,7 +175,33 @@ def run_scenario(sc: Scenario, out: Path, *, workers: int = 1, progress: bool = 
         print(f"kinlearn: interrupted; {len(ordered)} finished run(s) kept in {out}",
               file=sys.stderr)
         raise KeyboardInterrupt
+    if failure is not None:
+        print(f"kinlearn: a run failed; {len(ordered)} finished run(s) kept in {out}",
+              file=sys.stderr)
+        raise failure
     return summary
+
+
+def require_plugin(sc: Scenario) -> None:
+    """Refuse a scenario whose learner plugin is not installed, before anything is written.
+
+    Raises:
+        ConfigError: naming the scenario, ``learner.name``, the value and the installed ones.
+    """
+    name = sc.learner.name
+    if name == "analytic" or sc.learner.init_from:
+        return
+    from kinlearn.errors import PluginLoadError, UnknownNameError
+    from kinlearn.learning import discover
+
+    catalog = discover()
+    try:
+        catalog.get(name)
+    except (UnknownNameError, PluginLoadError) as exc:
+        known = ", ".join(["analytic", *sorted(catalog.plugins)])
+        raise ConfigError(f"scenario {sc.name!r}: learner.name = {name!r}: {exc}",
+                          source=f"scenario {sc.name!r}", field="learner.name", value=name,
+                          expected=f"an installed learner ({known})") from None
 
 
 def _differences(path: Path, sc: Scenario) -> list[tuple[str, Any, Any]]:
