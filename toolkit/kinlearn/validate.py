@@ -14,6 +14,13 @@ from kinlearn.learning import load, read_header
 from kinlearn.robots import from_urdf, load_robot
 
 
+
+REGION_ARM = "joint box shrunk by 10% per side (where the arm's tasks are generated)"
+REGION_SERVO = ("joint box shrunk by 10% per side; the iCub experiment trains only near its home "
+                "posture (home +- protocol.walk_box of each arm range, the neck aimed at the "
+                "ball), so most of these postures were never trained: not comparable to a "
+                "run's jac_err")
+
 def validate_model(path: str | Path, *, robot: str | None = None, task_space: str | None = None,
                    n: int = 1000, seed: int = 0) -> dict[str, Any]:
     """Relative Frobenius error of the model's J against Pinocchio at n uniform random q, and the
@@ -67,4 +74,4 @@ def validate_model(path: str | Path, *, robot: str | None = None, task_space: st
             "jac_err_q90": float(np.percentile(errs, 90)),
             "dir_err_deg_mean": float(dir_errs.mean()),
             "dir_err_deg_median": float(np.median(dir_errs)),
-            "region": "joint box shrunk by 10% per side (where tasks are generated)"}
+            "region": REGION_SERVO if robot_name == SERVO_ROBOT else REGION_ARM}

@@ -200,6 +200,44 @@ _POSITIVE = ("protocol.train_steps", "protocol.test_every", "protocol.step_limit
              "asterisk.rays", "runs")
 
 
+_NON_NEGATIVE = ("perception.quantum", "perception.target_quantum", "protocol.explore",
+                 "protocol.home_tolerance", "protocol.view_margin", "protocol.min_distance",
+                 "protocol.neck_margin", "protocol.sample_min_error", "seed")
+
+
+def _check_values(sc: IcubScenario, source: str) -> None:
+    """The checks that need the whole scenario: ranges, the asterisk centre, the learner."""
+    data = dataclasses.asdict(sc)
+    for dotted in _NON_NEGATIVE:
+        section, _, key = dotted.rpartition(".")
+        v = data[section][key] if section else data[key]
+        if not (math.isfinite(v) and v >= 0):
+            raise ConfigError(f"{source}: {dotted} must be >= 0, got {v!r}", source=source,
+                              field=dotted, value=v, expected=">= 0")
+    center = sc.asterisk.center
+    if len(center) != 3 or not all(math.isfinite(c) for c in center):
+        raise ConfigError(f"{source}: asterisk.center = {center!r}; expected 3 finite numbers "
+                          "[m] (x backward, y right, z up)", source=source,
+                          field="asterisk.center", value=center, expected="[x, y, z] in m")
+    if sc.learner.name == "analytic":
+        return
+    from kinlearn.errors import PluginLoadError, UnknownNameError
+    from kinlearn.learning import build_params, discover
+    from kinlearn.scenario import learner_params_error
+
+    catalog = discover()
+    try:
+        info = catalog.get(sc.learner.name)
+    except (UnknownNameError, PluginLoadError) as exc:
+        raise ConfigError(f"{source}: learner.name = {sc.learner.name!r}: {exc}", source=source,
+                          field="learner.name", value=sc.learner.name,
+                          expected="analytic or an installed learner") from None
+    try:
+        build_params(info.plugin.params, sc.learner.params, owner=f"learner {sc.learner.name!r}")
+    except ConfigError as exc:
+        raise learner_params_error(exc, sc.learner.params, source) from None
+
+
 def _coerce(value: Any, tp: Any, dotted: str, source: str) -> Any:
     origin = typing.get_origin(tp)
     bad = ConfigError(f"{source}: {dotted} = {value!r} has the wrong type; expected "
@@ -309,7 +347,9 @@ def load_icub_scenario(scenario: str | Path | dict[str, Any],
         set_dotted(data, key, value)
     if overrides:
         source = f"{source} (with --set overrides)"
-    return _build(IcubScenario, data, source, "")
+    sc = _build(IcubScenario, data, source, "")
+    _check_values(sc, source)
+    return sc
 
 
 def _deep_copy(data: Any) -> Any:

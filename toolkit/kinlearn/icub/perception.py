@@ -289,6 +289,15 @@ def seen_point(p_H: FloatArray, rig: StereoRig, quantum: float = 1.0) -> FloatAr
     return rig.reproject(quantize(rig.project_head(p_H), quantum))
 
 
+def sphere_residuals(points: FloatArray, center: FloatArray, radius: float
+                     ) -> tuple[FloatArray, FloatArray]:
+    """Residuals |p_i - c| - r [m] of (N, 3) points and their derivative by c: ((N,), (N, 3))."""
+    d = np.asarray(points, dtype=float) - center
+    n = np.linalg.norm(d, axis=1)
+    n = np.where(n > 1e-12, n, 1e-12)
+    return n - radius, -d / n[:, None]
+
+
 def fit_sphere(points: FloatArray, radius: float | None = None,
                iterations: int = 10) -> FloatArray:
     """Least-squares sphere centre of (N, 3) points [m].
@@ -305,11 +314,7 @@ def fit_sphere(points: FloatArray, radius: float | None = None,
     if radius is None:
         return c
     for _ in range(iterations):
-        d = P - c
-        n = np.linalg.norm(d, axis=1)
-        n = np.where(n > 1e-12, n, 1e-12)
-        res = n - radius
-        Jc = -d / n[:, None]
+        res, Jc = sphere_residuals(P, c, radius)
         step, *_ = np.linalg.lstsq(Jc, -res, rcond=None)
         c = c + step
         if np.linalg.norm(step) < 1e-9:

@@ -21,21 +21,29 @@ def view_frame(rig: StereoRig) -> tuple[FloatArray, FloatArray]:
     return 0.5 * (rig.X_HL[:3, 3] + rig.X_HR[:3, 3]), rig.X_HL[:3, :3].copy()
 
 
+def image_offsets(kin: Kinematics, rig: StereoRig, q: FloatArray
+                  ) -> tuple[FloatArray, FloatArray]:
+    """The task point's normalized image offsets (x / z, y / z in the cyclopean view) at q and
+    their derivative by the neck angles: (e (2,), De (2, n_neck) [1/rad])."""
+    mid, R = view_frame(rig)
+    p, J = kin.position_jacobian(q)
+    c = R.T @ (p - mid)
+    Jc = R.T @ J[:, N_ARM:]
+    e = np.array([c[0] / c[2], c[1] / c[2]])
+    De = np.vstack([(Jc[0] * c[2] - c[0] * Jc[2]) / c[2] ** 2,
+                    (Jc[1] * c[2] - c[1] * Jc[2]) / c[2] ** 2])
+    return e, De
+
+
 def aim_neck(kin: Kinematics, rig: StereoRig, q: FloatArray, iterations: int = 8) -> FloatArray:
     """The posture q with neck angles [rad] that centre the task point in the view.
 
-    Gauss-Newton on the two image offsets, clipped to the neck limits.
+    Gauss-Newton on the two image offsets (:func:`image_offsets`), clipped to the neck limits.
     """
     robot = kin.robot
     q = np.array(q, dtype=float)
-    mid, R = view_frame(rig)
     for _ in range(iterations):
-        p, J = kin.position_jacobian(q)
-        c = R.T @ (p - mid)
-        Jc = R.T @ J[:, N_ARM:]
-        e = np.array([c[0] / c[2], c[1] / c[2]])  # image offsets and their derivatives
-        De = np.vstack([(Jc[0] * c[2] - c[0] * Jc[2]) / c[2] ** 2,
-                        (Jc[1] * c[2] - c[1] * Jc[2]) / c[2] ** 2])
+        e, De = image_offsets(kin, rig, q)
         step = np.linalg.lstsq(De, -e, rcond=None)[0]
         q[N_ARM:] = np.clip(q[N_ARM:] + step, robot.lower[N_ARM:], robot.upper[N_ARM:])
     return q
