@@ -161,3 +161,37 @@ def test_closed_loop_diagram_with_analytic_jacobian():
     d.GetInputPort("mode").FixValue(ctx, [MODE_HOME])
     sim.AdvanceTo(4.0)
     assert np.abs(d.GetOutputPort("q").Eval(ctx) - q_home).max() < 0.02
+
+
+def test_a_reset_cut_short_by_the_test_is_finished_before_training_goes_on(tmp_path, monkeypatch):
+    """A task lost 3 steps before the phase ends: its reset stops at the phase's end; after
+    the test the arm is put home (where the reset was taking it), not back mid-way."""
+    from kinlearn.icub.experiment import run_one
+    from kinlearn.icub.session import ServoSession, TaskResult
+
+    real_reach, real_teleport = ServoSession.reach, ServoSession.teleport
+    calls = {"reach": 0, "teleport": []}
+
+    def lost_once(self, target_W, *, learn, budget=None):
+        calls["reach"] += 1
+        if learn and calls["reach"] == 1:
+            self.command(np.full(6, 0.5))              # move away from home for 37 steps
+            for _ in range(36):
+                self.command(np.full(6, 0.5))
+            empty = np.zeros((1, 3))
+            return TaskResult(target_W=target_W, reached=False, lost=True, steps=37, x=empty,
+                              target=empty, ball_W=empty, jac_err=[])
+        return real_reach(self, target_W, learn=learn, budget=budget)
+
+    def record(self, q):
+        calls["teleport"].append(np.array(q))
+        return real_teleport(self, q)
+
+    monkeypatch.setattr(ServoSession, "reach", lost_once)
+    monkeypatch.setattr(ServoSession, "teleport", record)
+    sc = load_icub_scenario("icub-visual-servoing-analytic", SHORT)
+    result = run_one(sc, 0, tmp_path, progress=False)
+    home = ServoSession(sc, 0).q_home
+    # the test teleports to its own postures; the last teleport puts training back: at home
+    assert np.allclose(calls["teleport"][-1], home)
+    assert result["final"]["gr"] == 100.0

@@ -139,6 +139,7 @@ def run_one(sc: IcubScenario, index: int, out: Path, progress: bool = True) -> d
     curve: list[dict[str, Any]] = []
     phases: dict[int, list[TaskResult]] = {}
     done = train_resets = tasks = reached = stalled = 0
+    reset_cut = False   # the last reset was stopped by the phase's end before it got home
     current = next(targets)
     while done < p.train_steps:
         phase_end = min(done + p.test_every, p.train_steps)
@@ -146,9 +147,12 @@ def run_one(sc: IcubScenario, index: int, out: Path, progress: bool = True) -> d
             before = done
             res = session.reach(current.p_W, learn=True, budget=phase_end - done)
             done += res.steps
+            reset_cut = False
             if res.lost:
-                done += session.go_home(budget=max(phase_end - done, 1),
-                                        learn=p.learn_during_reset)
+                budget = max(phase_end - done, 1)
+                steps = session.go_home(budget=budget, learn=p.learn_during_reset)
+                done += steps
+                reset_cut = steps == budget < p.reset_steps and not session.at_home()
                 train_resets += 1
                 tasks += 1
                 current = next(targets)
@@ -162,7 +166,10 @@ def run_one(sc: IcubScenario, index: int, out: Path, progress: bool = True) -> d
                                     "a control step: the ball is not visible at home?)")
             if bar is not None:
                 bar.update(done - before)
-        q_train = session.observe().q
+        # after the test, training goes on where it stopped; a reset the phase's end cut short
+        # is finished at once (it would have brought the arm home), so that the next target is
+        # not lost at its first step and counted as another reset
+        q_train = session.q_home if reset_cut else session.observe().q
         metrics, legs = asterisk_test(session)
         session.teleport(q_train)
         phases[done] = legs

@@ -252,6 +252,11 @@ class ServoSession:
         self.source.reset()
         return steps
 
+    def at_home(self) -> bool:
+        """Whether every joint is within ``protocol.home_tolerance`` of the home posture."""
+        q = self._out["q"].Eval(self.ctx)   # the joints only: no percept is drawn
+        return bool(np.abs(q - self.q_home).max() < self.sc.protocol.home_tolerance)
+
     @property
     def n_rfs(self) -> int:
         """Receptive fields of the learner (0 for the analytic source)."""

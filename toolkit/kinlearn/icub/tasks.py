@@ -5,8 +5,9 @@ arm joints, inside home +- ``walk_box`` of each joint's range and the joint box 
 increments of ``step_fraction`` of the smallest arm range along a random direction. When the
 ball has moved more than ``delta_min`` in the world since the last target, the ball's world
 position is the next target -- if the head can track it: it lies at least ``min_distance``
-from the eyes, it is seen whole (``view_margin`` px inside both images) from the head as it
-is at the task's start (aimed at the previous target), and so is a ball there when the neck
+from the eyes, it is seen whole (``view_margin`` px inside both images) from the head aimed
+at the previous target (the head at the task's start when that target was reached; after a
+failed task or a reset the real head may differ), and so is a ball there when the neck
 is aimed at it, with the neck ``neck_margin`` inside its limits (centred, not saturated).
 (A target 10 cm from the ball at 0.2 m from the eyes is 27 deg off, outside the 25 deg half
 field of view: the head would turn the ball out of sight.) Otherwise the walk draws a new
