@@ -6,6 +6,7 @@ Run ``python -m kinlearn.icub.views [--out docs/figures] [--q q1 ... q6]``.
 from __future__ import annotations
 
 import argparse
+import io
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +23,7 @@ from pydrake.systems.sensors import CameraInfo, RgbdSensor
 
 from kinlearn.icub.cameras import RENDERER
 from kinlearn.icub.scene import SceneConfig, add_scene
+from kinlearn.learning.persistence import atomic_write_bytes
 from kinlearn.learning.types import FloatArray
 
 SERVO_DEFAULT = (-1.3, 0.4, 0.6, 0.8, -0.3, 0.2)
@@ -67,7 +69,9 @@ def render_views(q: FloatArray, out_dir: Path) -> dict[str, Path]:
     for name, sensor in sensors.items():
         img = sensor.color_image_output_port().Eval(sensor.GetMyContextFromRoot(ctx)).data
         path = out_dir / f"icub_{name}.png"
-        plt.imsave(path, np.ascontiguousarray(img[:, :, :3]))
+        buf = io.BytesIO()
+        plt.imsave(buf, np.ascontiguousarray(img[:, :, :3]), format="png")
+        atomic_write_bytes(path, buf.getvalue())   # a killed render leaves no half PNG
         files[name] = path
     return files
 
