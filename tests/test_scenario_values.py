@@ -269,7 +269,7 @@ def test_relative_init_from_is_found_beside_the_scenario_then_in_the_cwd(tmp_pat
     sc = load_scenario(str(_write(exp, {"learner.init_from": "beside.npz"}, "a.yaml")))
     assert Path(sc.learner.init_from) == (exp / "beside.npz").resolve()
     sc = load_scenario(str(_write(exp, {"learner.init_from": "here.npz"}, "b.yaml")))
-    assert sc.learner.init_from == "here.npz"
+    assert sc.learner.init_from == str((tmp_path / "here.npz").resolve())   # kept absolute
     assert parts_of(sc, 0).source.learner.name == "linear"
     # a --set path is relative to the current directory only
     with pytest.raises(ConfigError, match="'beside.npz': no such model file"):

@@ -343,20 +343,23 @@ def load_scenario(name_or_path: str, overrides: dict[str, Any] | None = None) ->
     for key, value in (overrides or {}).items():
         _set_dotted(data, key, value)
         source = f"{path} (with --set overrides)"
-    _absolute_init_from(data)
     sc = scenario_from_dict(data, source=source)
     if sc.learner.init_from:
-        check_init_from(sc, source=source)
+        check_init_from(sc, source=source)   # errors quote the path as written
+        sc = _absolute_init_from(sc)
     return sc
 
 
-def _absolute_init_from(data: dict[str, Any]) -> None:
+def _absolute_init_from(sc: Scenario) -> Scenario:
     """A ``learner.init_from`` still relative is relative to the current directory: made absolute,
     so that a results folder's scenario.yaml names the same model from anywhere."""
-    learner = data.get("learner")
-    init = learner.get("init_from") if isinstance(learner, dict) else None
-    if isinstance(init, str) and init and not Path(init).is_absolute():
-        learner["init_from"] = str(Path(init).resolve())
+    init = sc.learner.init_from
+    if not init or Path(init).is_absolute():
+        return sc
+    import dataclasses
+
+    learner = dataclasses.replace(sc.learner, init_from=str(Path(init).resolve()))
+    return dataclasses.replace(sc, learner=learner)
 
 
 def _resolve_init_from(data: dict[str, Any], path: Path) -> None:
