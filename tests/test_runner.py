@@ -136,6 +136,16 @@ def test_a_failing_or_terminated_single_worker_run_keeps_the_runs_it_finished(tm
         assert [r["seed"] for r in summary["runs"]] == [0], how
 
 
+def test_finished_runs_without_their_scenario_file_are_refused(tmp_path, capsys):
+    out = tmp_path / "res"
+    assert main(["run", "arm7-cartesian-linear", "--runs", "1", "--out", str(out), *FAST]) == 0
+    (out / "scenario.yaml").unlink()
+    stamp = (out / "runs" / "000" / "result.json").read_bytes()
+    assert main(["run", "arm7-cartesian-rbfn", "--runs", "1", "--out", str(out), *FAST]) == 2
+    assert "no scenario.yaml, so which scenario they ran is unknown" in capsys.readouterr().err
+    assert (out / "runs" / "000" / "result.json").read_bytes() == stamp
+
+
 def test_an_uninstalled_learner_is_refused_before_anything_is_written(tmp_path, capsys):
     out = tmp_path / "typo"
     assert main(["run", "arm7-cartesian-linear", "--set", "learner.name=lwpr_typo",

@@ -120,6 +120,12 @@ def run_scenario(sc: Scenario, out: Path, *, workers: int = 1, progress: bool = 
     previous = out / "scenario.yaml"
     if previous.is_file() and completed_runs(out):
         refuse_other_scenario(out, previous, _differences(previous, sc))
+    elif completed_runs(out):   # runs of an unknown scenario must not pass for this one's
+        raise ConfigError(f"--out {out}: holds {len(completed_runs(out))} finished run(s) but "
+                          "no scenario.yaml, so which scenario they ran is unknown; pass another "
+                          "--out, or move its runs/ away", source="<command line>",
+                          field="--out", value=str(out),
+                          expected="a new folder or a results folder with its scenario.yaml")
     atomic_write_bytes(previous, scenario_text.encode())
     done = {i: r for i, r in completed_runs(out).items() if i < sc.runs}
     extra = sorted(set(completed_runs(out)) - set(done))
