@@ -165,8 +165,15 @@ class XcsfCore:
         if condensing.shape != () or float(condensing) not in (0.0, 1.0):
             raise ValueError(f"state entry 'condensing' is {state['condensing']!r}, expected "
                              "0 or 1")
-        load_state(self.pop, state)
-        refresh_all_packed(*self.bufs, self.layout)
+        before = self.get_state()
+        load_state(self.pop, state)   # checks every entry before it copies any
+        try:
+            refresh_all_packed(*self.bufs, self.layout)
+        except Exception as exc:  # noqa: BLE001 - e.g. a shape that under- or overflows
+            load_state(self.pop, before)   # the learner as it was
+            refresh_all_packed(*self.bufs, self.layout)
+            raise ValueError(f"state does not make a valid population ({exc!r}); the learner "
+                             "is unchanged") from exc
         self.rng[:] = rng
         self.prm[prm_idx.CONDENSING] = float(condensing)
 

@@ -143,13 +143,30 @@ def refresh_shape(pop: Population, j: int) -> None:
         ok = np.isfinite(Si).all()
         # a nearly singular projection: use the weaker mean of the box conditions instead
         ok = ok and _well_conditioned(S, Si)
+        # an absolute margin as well: x and c rounded to float32 move x - c by up to ~1e-7,
+        # which matters against a window only a few thousandths wide. The window ellipsoid is
+        # scaled by 1 + m / (its smallest semi-axis, bounded from below), which adds at least m
+        # all round (m = 4e-7 (1 + |c|): a few float32 steps at the centre's magnitude)
+        cmax = 0.0
+        for u in range(g):
+            cmax = max(cmax, abs(pop.center[j, s0 + u]))
+        m = 4e-7 * (1.0 + cmax)
+        if ok:
+            fro = 0.0
+            for u in range(g):
+                for v in range(g):
+                    fro += Si[u, v] * Si[u, v]
+            semi = 1.0 / np.sqrt(np.sqrt(fro))   # <= sqrt(lambda_min(S))
+        else:
+            semi = np.sqrt(g * dmin)
+        widen = 1.0 / (1.0 + m / semi) ** 2
         for u in range(g):
             for v in range(u, g):
                 if ok:
                     val = Si[u, v] if u == v else 2.0 * Si[u, v]
                 else:
                     val = 1.0 / (g * S[u, u]) if u == v else 0.0
-                pop.pq[p, j] = np.float32(val)
+                pop.pq[p, j] = np.float32(val * widen)
                 p += 1
 
 

@@ -114,3 +114,33 @@ def test_containment_is_sound_for_rotated_ellipsoids(rng):
         pts = c[A] + (z * r[A]) @ V.T  # points on A's surface
         assert max(ref_sqdist(c[b], r[b], a[b], p) for p in pts) <= 1 + 1e-9
     assert found > 0
+
+
+def test_the_prefilter_keeps_points_just_inside_tiny_rfs():
+    """RFs a few thousandths wide: float32 rounding of x and c is not far from their size, and
+    the prefilter must still pass every point the exact test puts inside (a review found 12 %
+    of such points missed before the window got an absolute margin)."""
+    from kinlearn_xcsf.fields import match, sqdist
+    from kinlearn_xcsf.population import WIDE
+    from xcsf_helpers import build, givens_rotation
+
+    rng = np.random.default_rng(0)
+    for n in (3, 4, 5):
+        m = 100
+        c = rng.uniform(0.2, 0.99, (m, n))
+        r = rng.uniform(0.001, 0.002, (m, n))
+        a = rng.uniform(-np.pi, np.pi, (m, n * (n - 1) // 2))
+        pop, _, _ = build(c, r, a)
+        out = np.empty(m + 2, np.int64)
+        inside = missed = 0
+        for _ in range(600):
+            j = int(rng.integers(m))
+            z = rng.normal(size=n)
+            z /= np.linalg.norm(z)
+            x = c[j] + givens_rotation(a[j], n) @ (z * r[j]) * (1 - 10 ** rng.uniform(-9, -3))
+            if sqdist(pop, j, x) > 1.0:
+                continue
+            pop.meta[WIDE] = 0          # the prefiltered path
+            inside += 1
+            missed += j not in set(out[:match(pop, x, out)].tolist())
+        assert inside > 500 and missed == 0, (n, inside, missed)

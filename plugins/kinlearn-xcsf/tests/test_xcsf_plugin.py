@@ -171,3 +171,45 @@ def test_a_damaged_state_is_refused_before_anything_is_restored(damage, match):
     assert set(after) == set(before)
     for k in before:
         np.testing.assert_array_equal(after[k], before[k], err_msg=k)
+
+
+def test_a_state_that_fails_to_rebuild_leaves_the_learner_unchanged(monkeypatch):
+    """A radius whose square underflows is refused; a failure while the shapes are rebuilt
+    restores the learner as it was (population, RNG and GA mode)."""
+    import kinlearn_xcsf.core as core
+
+    robot = load_robot("planar2")
+    spec = robot.spec(n_task=3, seed=5)
+    samples = list(kinematic_stream(Kinematics(robot), spec, 300, seed=1))
+    a, b = create("xcsf", spec, n_max=100), create("xcsf", spec, n_max=100)
+    for s in samples:
+        a.learn(s)
+    for s in samples[:50]:
+        b.learn(s)
+    before = b.get_state()
+
+    def unchanged():
+        after = b.get_state()
+        assert set(after) == set(before)
+        for key, value in before.items():
+            np.testing.assert_array_equal(after[key], value, err_msg=key)
+
+    tiny = a.get_state()
+    tiny["radii"] = tiny["radii"].copy()
+    tiny["radii"][0, 0] = 1e-170
+    with pytest.raises(ValueError, match="radii"):
+        b.set_state(tiny)
+    unchanged()
+    real, calls = core.refresh_all_packed, []
+
+    def fails_once(*args):
+        calls.append(1)
+        if len(calls) == 1:
+            raise ZeroDivisionError("division by zero")
+        return real(*args)
+
+    monkeypatch.setattr(core, "refresh_all_packed", fails_once)
+    with pytest.raises(ValueError, match="the learner is unchanged"):
+        b.set_state(a.get_state())
+    assert calls == [1, 1]   # the failed rebuild, then the rebuild of the state before
+    unchanged()
