@@ -362,7 +362,8 @@ def load_state(pop: Population, state: dict[str, FloatArray]) -> int:
         arrays[name] = arr
     history = pop.hist.shape[1]
     for name, ok, what in (
-            ("radii", lambda a: a >= 1e-100, ">= 1e-100 (its square and inverse finite)"), ("num", lambda a: a >= 1, ">= 1"),
+            ("radii", lambda a: a >= 1e-100, ">= 1e-100 (its square and inverse finite)"),
+            ("num", lambda a: a >= 1, ">= 1"),
             ("exp", lambda a: a >= 0, ">= 0"), ("err", lambda a: a >= 0, ">= 0"),
             ("fit", lambda a: a >= 0, ">= 0"), ("msize", lambda a: a >= 0, ">= 0"),
             ("hcount", lambda a: (a >= 0) & (a <= history), f"in [0, {history}]"),
