@@ -36,6 +36,20 @@ def test_finals_and_paired_counts_follow_the_summaries(folders, tmp_path, capsys
     assert report["paired"]["J"]["ae_deg"] == wins == 2  # the true Jacobian reaches straighter
     assert report["paired"]["J"]["seeds"] == 2
     assert fig.stat().st_size > 10_000
+    assert report["protocol_differences"] == [] and "protocols differ" not in text
+
+
+def test_folders_of_different_protocols_are_flagged(folders, tmp_path, capsys):
+    lin, _ = folders
+    other = tmp_path / "other"
+    assert main(["run", "arm7-cartesian-linear", "--out", str(other), *FAST,
+                 "--set", "protocol.test_seed=7"]) == 0
+    capsys.readouterr()
+    assert main(["compare", str(lin), str(other)]) == 0
+    text = capsys.readouterr().out
+    assert "the protocols differ" in text and "protocol.test_seed = 7" in text
+    assert compare([lin, other])["protocol_differences"] == [
+        "other: protocol.test_seed = 7 (reference linear: 424242)"]
 
 
 def test_bad_arguments_are_clear_errors(folders, tmp_path):

@@ -79,7 +79,34 @@ def compare(folders: Sequence[str | Path], labels: Sequence[str] | None = None
         paired[name] = counts
     return {"labels": names, "folders": [str(p) for p in paths], "reference": ref,
             "final": final, "runs": {n: len(s["runs"]) for n, s in summaries.items()},
-            "paired": paired}
+            "paired": paired, "protocol_differences": _protocol_differences(names, paths)}
+
+
+#: protocol fields that make final metrics of two folders incomparable when they differ
+PROTOCOL_FIELDS = ("test_seed", "test_tasks", "train_steps", "goal_threshold", "step_limit",
+                   "task_distance")
+
+
+def _protocol_differences(names: list[str], paths: list[Path]) -> list[str]:
+    """'label: protocol.F = a (reference: b)' for every protocol field that differs."""
+    from kinlearn.scenario import read_yaml
+
+    protocols = {}
+    for name, path in zip(names, paths):
+        scenario = path / "scenario.yaml"
+        try:
+            data = read_yaml(scenario) if scenario.is_file() else {}
+        except ConfigError:
+            data = {}
+        protocols[name] = data.get("protocol", {}) if isinstance(data, dict) else {}
+    ref = protocols[names[0]]
+    out = []
+    for name in names[1:]:
+        for key in PROTOCOL_FIELDS:
+            a, b = ref.get(key), protocols[name].get(key)
+            if a is not None and b is not None and a != b:
+                out.append(f"{name}: protocol.{key} = {b!r} (reference {names[0]}: {a!r})")
+    return out
 
 
 def table(report: dict[str, Any]) -> str:
@@ -97,6 +124,8 @@ def table(report: dict[str, Any]) -> str:
         better = ", ".join(f"{m} {counts[m]}" for m in metrics if m in counts and m != "n_rfs")
         lines.append(f"\n{name} against {report['reference']}, runs of the same seed "
                      f"({counts['seeds']}): better in {better}")
+    for line in report.get("protocol_differences", []):
+        lines.append(f"\nnote: the protocols differ, the figures are not like for like: {line}")
     return "\n".join(lines)
 
 
