@@ -3,6 +3,7 @@
 import importlib.util
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 DOC_SCRIPTS = Path(__file__).parents[1] / "docs" / "scripts"
@@ -18,3 +19,20 @@ def doc_script():
         return mod
 
     return load
+
+
+def central_differences(f, q, h=1e-6):
+    """The central finite-difference Jacobian of f at q (columns: the entries of q)."""
+    q = np.asarray(q, dtype=float)
+    cols = []
+    for i in range(q.size):
+        e = np.zeros_like(q)
+        e[i] = h
+        cols.append((np.asarray(f(q + e)) - np.asarray(f(q - e))) / (2 * h))
+    return np.stack(cols, axis=-1)
+
+
+@pytest.fixture
+def fd_jacobian():
+    """``fd_jacobian(f, q, h=1e-6)``: the central finite-difference Jacobian of f at q."""
+    return central_differences

@@ -158,17 +158,8 @@ def test_scenario_values_are_checked_at_load():
         load_icub_scenario(base, {"learner.name": "xcsf", "learner.params": {"no_such_param": 1}})
 
 
-def _central(f, x, h=1e-6):
-    x = np.asarray(x, dtype=float)
-    cols = []
-    for i in range(x.size):
-        dx = np.zeros_like(x)
-        dx[i] = h
-        cols.append((np.asarray(f(x + dx)) - np.asarray(f(x - dx))) / (2 * h))
-    return np.stack(cols, axis=-1)
-
-
-def test_servo_chain_and_image_offset_jacobians_against_finite_differences(world):
+def test_servo_chain_and_image_offset_jacobians_against_finite_differences(world,
+                                                                            fd_jacobian):
     """The ball centre's Jacobian in the head frame, and the neck's image-offset derivative."""
     from kinlearn.icub.posture import image_offsets
 
@@ -177,7 +168,7 @@ def test_servo_chain_and_image_offset_jacobians_against_finite_differences(world
     lo, hi = robot.lower, robot.upper
     for q in [q0, *rng.uniform(lo + 0.3 * (hi - lo), hi - 0.3 * (hi - lo), size=(4, robot.n_joints))]:
         _, J = kh.position_jacobian(q)
-        J_fd = _central(lambda x: kh.position_jacobian(x)[0], q)
+        J_fd = fd_jacobian(lambda x: kh.position_jacobian(x)[0], q)
         np.testing.assert_allclose(J, J_fd, rtol=1e-6, atol=1e-8)
         _, De = image_offsets(kh, rig, q)
         n_arm = robot.n_joints - De.shape[1]
@@ -185,15 +176,15 @@ def test_servo_chain_and_image_offset_jacobians_against_finite_differences(world
         def offsets(neck, q=q):
             return image_offsets(kh, rig, np.concatenate([q[:n_arm], neck]))[0]
 
-        np.testing.assert_allclose(De, _central(offsets, q[n_arm:]), rtol=1e-6, atol=1e-8)
+        np.testing.assert_allclose(De, fd_jacobian(offsets, q[n_arm:]), rtol=1e-6, atol=1e-8)
 
 
-def test_sphere_residual_jacobian_against_finite_differences():
+def test_sphere_residual_jacobian_against_finite_differences(fd_jacobian):
     from kinlearn.icub.perception import sphere_residuals
 
     rng = np.random.default_rng(4)
     pts = rng.normal(size=(30, 3)) * 0.03 + np.array([0.1, -0.2, 0.5])
     c = np.array([0.11, -0.19, 0.52])
     _, Jc = sphere_residuals(pts, c, 0.035)
-    np.testing.assert_allclose(Jc, _central(lambda x: sphere_residuals(pts, x, 0.035)[0], c),
+    np.testing.assert_allclose(Jc, fd_jacobian(lambda x: sphere_residuals(pts, x, 0.035)[0], c),
                                rtol=1e-6, atol=1e-9)

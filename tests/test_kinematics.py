@@ -13,41 +13,32 @@ def _random_q(robot, n, seed):
     return np.random.default_rng(seed).uniform(robot.lower, robot.upper, size=(n, robot.n_joints))
 
 
-def _fd_jacobian(f, q, h=1e-6):
-    cols = []
-    for i in range(q.size):
-        e = np.zeros_like(q)
-        e[i] = h
-        cols.append((f(q + e) - f(q - e)) / (2 * h))
-    return np.stack(cols, axis=1)
-
-
 @pytest.mark.parametrize("name", ROBOTS)
-def test_position_jacobian_matches_finite_differences(name):
+def test_position_jacobian_matches_finite_differences(name, fd_jacobian):
     robot = load_robot(name)
     kin = Kinematics(robot)
     for q in _random_q(robot, 20, seed=1):
         J = kin.jacobian(q)
-        J_fd = _fd_jacobian(kin.position, q)
+        J_fd = fd_jacobian(kin.position, q)
         assert J.shape == (3, robot.n_joints)
         np.testing.assert_allclose(J, J_fd, atol=1e-7, err_msg=f"{name} at q={q}")
 
 
 @pytest.mark.parametrize("kind", ["cartesian", "egocentric"])
-def test_task_jacobian_matches_finite_differences(kind):
+def test_task_jacobian_matches_finite_differences(kind, fd_jacobian):
     robot = load_robot("arm7")
     tk = TaskKinematics.of(robot, kind)
     for q in _random_q(robot, 20, seed=2):
         _, x, J = tk.task_jacobian(q)
         np.testing.assert_allclose(x, tk.task(q))
-        np.testing.assert_allclose(J, _fd_jacobian(tk.task, q), atol=1e-6)
+        np.testing.assert_allclose(J, fd_jacobian(tk.task, q), atol=1e-6)
 
 
-def test_task_maps_have_exact_jacobians():
+def test_task_maps_have_exact_jacobians(fd_jacobian):
     rng = np.random.default_rng(3)
     for tm in (Cartesian(), Egocentric(), Egocentric(viewpoint=(0.1, -0.2, 0.3))):
         for p in rng.normal(scale=0.5, size=(50, 3)):
-            np.testing.assert_allclose(tm.jacobian(p), _fd_jacobian(tm.map, p), atol=1e-6)
+            np.testing.assert_allclose(tm.jacobian(p), fd_jacobian(tm.map, p), atol=1e-6)
 
 
 def test_egocentric_coordinates_follow_thesis_eq_8_8():

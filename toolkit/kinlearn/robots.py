@@ -60,9 +60,8 @@ class Robot:
     def spec(self, n_task: int = 3, seed: int = 0,
              periodic: tuple[bool, ...] | None = None) -> LearnerSpec:
         """The learning problem for this chain (``periodic``: the task map's periodic flags)."""
-        flags = () if periodic is None else tuple(np.asarray(periodic, dtype=bool).reshape(-1))
         return LearnerSpec(self.n_joints, n_task, tuple(self.lower), tuple(self.upper), seed,
-                           flags)
+                           () if periodic is None else periodic)
 
     def clip(self, q: FloatArray) -> FloatArray:
         """Q clipped to the joint limits."""

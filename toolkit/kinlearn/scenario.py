@@ -559,6 +559,26 @@ def learner_params(sc: Scenario, source: str = "") -> Any:
         raise learner_params_error(exc, ln.params, source) from None
 
 
+def installed_learner(name: str, source: str) -> Any:
+    """The installed plugin ``name`` (a ``PluginInfo``), or a ConfigError naming ``learner.name``.
+
+    Raises:
+        ConfigError: no such plugin, or it failed to load (the message names the installed
+            ones and suggests the closest).
+    """
+    from kinlearn.errors import PluginLoadError, UnknownNameError
+    from kinlearn.learning import discover
+
+    catalog = discover()
+    try:
+        return catalog.get(name)
+    except (UnknownNameError, PluginLoadError) as exc:
+        known = ", ".join(["analytic", *sorted(catalog.plugins)])
+        raise ConfigError(f"{source}: learner.name = {name!r}: {exc}", source=source,
+                          field="learner.name", value=name,
+                          expected=f"an installed learner ({known})") from None
+
+
 def learner_params_error(exc: ConfigError, params: dict[str, Any], source: str) -> ConfigError:
     """``exc`` (from checking a learner's params) restated with the file and dotted key.
 

@@ -25,6 +25,7 @@ from kinlearn.interrupt import sigterm_as_interrupt, stop_pool
 from kinlearn.learning.persistence import atomic_write_bytes, save
 from kinlearn.scenario import (
     Scenario,
+    installed_learner,
     learner_params,
     load_scenario,
     model_robot_fields,
@@ -194,20 +195,8 @@ def require_plugin(sc: Scenario) -> None:
     Raises:
         ConfigError: naming the scenario, ``learner.name``, the value and the installed ones.
     """
-    name = sc.learner.name
-    if name == "analytic" or sc.learner.init_from:
-        return
-    from kinlearn.errors import PluginLoadError, UnknownNameError
-    from kinlearn.learning import discover
-
-    catalog = discover()
-    try:
-        catalog.get(name)
-    except (UnknownNameError, PluginLoadError) as exc:
-        known = ", ".join(["analytic", *sorted(catalog.plugins)])
-        raise ConfigError(f"scenario {sc.name!r}: learner.name = {name!r}: {exc}",
-                          source=f"scenario {sc.name!r}", field="learner.name", value=name,
-                          expected=f"an installed learner ({known})") from None
+    if sc.learner.name != "analytic" and not sc.learner.init_from:
+        installed_learner(sc.learner.name, f"scenario {sc.name!r}")
 
 
 def _differences(path: Path, sc: Scenario) -> list[tuple[str, Any, Any]]:

@@ -86,10 +86,9 @@ def _with_periodic(learner: Learner, periodic: tuple[bool, ...] | None) -> Learn
     A model saved before the flags existed (or in another space) has none; it goes on learning
     with the task map's, and a notice says so.
     """
-    flags = tuple(bool(b) for b in (periodic or ()))
-    if tuple(learner.spec.periodic) == (flags if any(flags) else ()):
+    spec = dataclasses.replace(learner.spec, periodic=() if periodic is None else periodic)
+    if spec.periodic == learner.spec.periodic:   # LearnerSpec normalizes the flags
         return learner
-    spec = dataclasses.replace(learner.spec, periodic=flags)
     rebuilt = create(learner.name, spec, **params_to_dict(learner.params))
     rebuilt.set_state(learner.get_state())
     print(f"notice: the model of learner.init_from has periodic task coordinates "

@@ -221,17 +221,10 @@ def _check_values(sc: IcubScenario, source: str) -> None:
                           field="asterisk.center", value=center, expected="[x, y, z] in m")
     if sc.learner.name == "analytic":
         return
-    from kinlearn.errors import PluginLoadError, UnknownNameError
-    from kinlearn.learning import build_params, discover
-    from kinlearn.scenario import learner_params_error
+    from kinlearn.learning import build_params
+    from kinlearn.scenario import installed_learner, learner_params_error
 
-    catalog = discover()
-    try:
-        info = catalog.get(sc.learner.name)
-    except (UnknownNameError, PluginLoadError) as exc:
-        raise ConfigError(f"{source}: learner.name = {sc.learner.name!r}: {exc}", source=source,
-                          field="learner.name", value=sc.learner.name,
-                          expected="analytic or an installed learner") from None
+    info = installed_learner(sc.learner.name, source)
     try:
         build_params(info.plugin.params, sc.learner.params, owner=f"learner {sc.learner.name!r}")
     except ConfigError as exc:

@@ -13,6 +13,7 @@ from kinlearn.learning.model import Learner
 from kinlearn.learning.params import build_params
 from kinlearn.learning.plugin import LearnerPlugin
 from kinlearn.learning.types import LearnerSpec, RegressionSpec, Sample
+from kinlearn.taskspace import wrap_difference
 from kinlearn.testing.streams import (
     constant_problem,
     constant_stream,
@@ -236,9 +237,7 @@ def iter_checks(plugin: LearnerPlugin, config: KitConfig | None = None) -> Itera
         rng = np.random.default_rng(17)
 
         def angle(q: np.ndarray) -> np.ndarray:
-            x = A @ q + np.array([0.5, 0.0])
-            x[0] = (x[0] + np.pi) % (2.0 * np.pi) - np.pi
-            return x
+            return wrap_difference(A @ q + np.array([0.5, 0.0]), spec.periodic)
 
         learner = _new(plugin, spec, cfg)
         qs = rng.uniform(spec.lower, spec.upper, size=(cfg.angle_samples, 2))
