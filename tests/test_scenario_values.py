@@ -1,7 +1,7 @@
 """Scenario values: every number in its range, errors that name the file, the key and the value.
 
 The user review's findings: values accepted silently (negative or NaN dt, negative thresholds,
-``plant.kind: physics`` on arm7, ``robot.joints`` on a catalog robot), errors raised below the
+a physics time step that does not divide dt, ``robot.joints`` on a catalog robot), errors raised below the
 schema without the file or dotted key, and ``learner.init_from`` models that do not fit.
 """
 
@@ -110,11 +110,20 @@ def test_viewpoint_needs_three_finite_numbers(tmp_path):
         assert exc.field == "task_space.viewpoint"
 
 
-def test_physics_plant_is_rejected_outside_the_icub_experiment(tmp_path):
-    msg, exc, path = _error(tmp_path, {"plant.kind": "physics"})
-    assert str(path) in msg and "plant.kind = 'physics'" in msg
-    assert "experiment: icub-visual-servoing" in msg
-    assert exc.field == "plant.kind" and exc.expected == "kinematic"
+def test_physics_time_step_must_divide_the_control_period(tmp_path):
+    msg, exc, path = _error(tmp_path, {"plant.kind": "physics", "plant.time_step": 0.003})
+    assert str(path) in msg and "plant.time_step must be dt / k for a whole k" in msg
+    assert "0.003" in msg and exc.field == "plant.time_step"
+    # the kinematic plant has no time step: the same value is not an error there
+    load_scenario(str(_write(tmp_path, {"plant.time_step": 0.003}, "ok.yaml")))
+
+
+@pytest.mark.parametrize("key,value,bound", [
+    ("plant.kp", 0.0, "> 0"), ("plant.kd", -1.0, ">= 0"), ("plant.time_step", NAN, "> 0"),
+    ("plant.effort_limit", -5.0, "> 0")])
+def test_physics_settings_out_of_range_are_refused(tmp_path, key, value, bound):
+    msg, exc, path = _error(tmp_path, {"plant.kind": "physics", key: value})
+    assert str(path) in msg and f"{key} must be {bound}" in msg and exc.field == key
 
 
 def test_chain_keys_without_a_urdf_are_rejected(tmp_path):

@@ -81,8 +81,14 @@ def build_reaching(sc: Scenario, seed: int | None = None, *, log: bool = False,
                               periodic=tk.task_map.periodic)
     sup = b.AddNamedSystem("supervisor", Supervisor(machine=machine, n=n, m=m, dt=dt))
     q0 = sup._cmd.reset  # the machine's first command resets to the first start posture
-    plant = b.AddNamedSystem("plant", KinematicPlant(lower=robot.lower, upper=robot.upper,
-                                                     dt=dt, q0=q0))
+    if sc.plant.kind == "physics":
+        from kinlearn.systems.physics import PhysicsPlant
+
+        plant: System = b.AddNamedSystem("plant", PhysicsPlant(
+            robot=robot, settings=sc.plant.physics_settings(), dt=dt, q0=q0))
+    else:
+        plant = b.AddNamedSystem("plant", KinematicPlant(lower=robot.lower, upper=robot.upper,
+                                                         dt=dt, q0=q0))
     sensor = b.AddNamedSystem("sensor", TaskSensor(task_kin=tk))
     profile = VelocityProfile(v_max=sc.protocol.v_max, accel=sc.protocol.accel)
     controller = parts.controller if parts.test_controller is None else SwitchedController(

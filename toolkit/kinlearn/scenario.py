@@ -121,14 +121,34 @@ class PlantConfig:
     """The simulated arm.
 
     Attributes:
-        kind: ``kinematic`` (q <- clip(q + dq dt)), the only plant of these scenarios;
-            ``physics`` (Drake MultibodyPlant) is the iCub scenarios' plant
-            (``experiment: icub-visual-servoing``) and an error here.
+        kind: ``kinematic`` (q <- clip(q + dq dt), no dynamics: the thesis' plant) or
+            ``physics`` (a Drake MultibodyPlant whose chain joints have PD actuators tracking
+            the integrated velocity command, with gravity feedforward; the learner learns from
+            the measured motion; :mod:`kinlearn.systems.physics`).
         dt: control period [s], > 0; thesis 0.05.
+        time_step: ``physics``: the plant's discrete step [s], > 0, dividing ``dt``.
+        kp: ``physics``: PD stiffness of every chain joint [N m/rad], > 0.
+        kd: ``physics``: PD damping of every chain joint [N m s/rad], >= 0.
+        effort_limit: ``physics``: torque bound of every actuator [N m], > 0; null: each
+            joint's URDF ``<limit effort>``.
+        gravity_feedforward: ``physics``: add the gravity torque to the actuation.
     """
 
     kind: str = "kinematic"
     dt: float = 0.05
+    time_step: float = 0.005
+    kp: float = 400.0
+    kd: float = 40.0
+    effort_limit: float | None = None
+    gravity_feedforward: bool = True
+
+    def physics_settings(self) -> Any:
+        """The physics fields as :class:`kinlearn.systems.physics.PhysicsSettings`."""
+        from kinlearn.systems.physics import PhysicsSettings
+
+        return PhysicsSettings(time_step=self.time_step, kp=self.kp, kd=self.kd,
+                               effort_limit=self.effort_limit,
+                               gravity_feedforward=self.gravity_feedforward)
 
 
 @dataclass
@@ -351,8 +371,10 @@ def load_scenario(name_or_path: str, overrides: dict[str, Any] | None = None) ->
 
 
 def _absolute_init_from(sc: Scenario) -> Scenario:
-    """A ``learner.init_from`` still relative is relative to the current directory: made absolute,
-    so that a results folder's scenario.yaml names the same model from anywhere."""
+    """A ``learner.init_from`` still relative, made absolute (against the current directory).
+
+    So a results folder's scenario.yaml names the same model from anywhere.
+    """
     init = sc.learner.init_from
     if not init or Path(init).is_absolute():
         return sc
@@ -392,6 +414,10 @@ _RANGES: tuple[tuple[str, str, str, str], ...] = (
     ("runs", _GT0, "", ""),
     ("seed", _GE0, "", "(a NumPy seed)"),
     ("plant.dt", _GT0, "[s]", ""),
+    ("plant.time_step", _GT0, "[s]", ""),
+    ("plant.kp", _GT0, "[N m/rad]", ""),
+    ("plant.kd", _GE0, "[N m s/rad]", ""),
+    ("plant.effort_limit", _GT0, "[N m]", "or null (the URDF's effort limits)"),
     ("protocol.train_steps", _GE0, "", "(0: one test phase only)"),
     ("protocol.test_every", _GT0, "[training steps]", ""),
     ("protocol.test_tasks", _GT0, "[tasks]", ""),
@@ -431,7 +457,7 @@ def _check_values(sc: Scenario, source: str) -> None:
     """Every numeric field in its valid range, and the cross-field rules of the schema."""
     for key, bound, unit, note in _RANGES:
         v = _get(sc, key)
-        if v is None and key == "protocol.test_secondary_gain":
+        if v is None and key in ("protocol.test_secondary_gain", "plant.effort_limit"):
             continue
         finite = not isinstance(v, float) or math.isfinite(v)
         if not (finite and (v > 0 if bound == _GT0 else v >= 0)):
@@ -456,13 +482,11 @@ def _check_values(sc: Scenario, source: str) -> None:
     vp = sc.task_space.viewpoint
     if len(vp) != 3 or not all(math.isfinite(v) for v in vp):
         raise _bad(source, "task_space.viewpoint", vp, "3 finite numbers [x, y, z] in m")
-    if sc.plant.kind == "physics":
-        raise ConfigError(
-            f"{source}: plant.kind = 'physics' is not available here: these scenarios always run "
-            "the kinematic plant (q <- clip(q + dq dt)); the physics plant (Drake "
-            "MultibodyPlant) is the iCub scenarios' (experiment: icub-visual-servoing, e.g. "
-            "`kinlearn run icub-visual-servoing-analytic`)", source=source, field="plant.kind",
-            value="physics", expected="kinematic")
+    pl = sc.plant
+    ratio = pl.dt / pl.time_step
+    if pl.kind == "physics" and abs(ratio - round(ratio)) > 1e-9:
+        raise _bad(source, "plant.time_step", pl.time_step, f"dt / k for a whole k (dt {pl.dt})",
+                   "the plant takes a whole number of steps per control period")
     _check_robot(sc, source)
     _check_learner(sc, source)
 

@@ -5,6 +5,8 @@ decide, compute the desired task velocity, invert the Jacobian, integrate
 q <- clip(q + dq dt). The Drake diagram (kinlearn.diagrams) runs the same steps as systems.
 With the SVD controller the last three are one compiled call
 (:meth:`~kinlearn.control.svd.SvdController.reach_stepper`, the same numbers bit for bit).
+With ``plant.kind: physics`` the last step is a control period of the Drake MultibodyPlant
+(:class:`kinlearn.systems.physics.PhysicsStepper`) instead, and q is what it measures.
 """
 
 from __future__ import annotations
@@ -67,11 +69,16 @@ def run_direct(sc: Scenario, seed: int,
                 if hasattr(c, "reach_stepper")}
     cmd = machine.start()
     q = cmd.reset.copy()
+    physics = None
+    if sc.plant.kind == "physics":
+        from kinlearn.systems.physics import PhysicsStepper
+
+        physics = PhysicsStepper(robot=robot, settings=sc.plant.physics_settings(), dt=dt, q0=q)
     steps = 0
     learn = False
     while True:
         if cmd.reset is not None:
-            q = cmd.reset.copy()
+            q = cmd.reset.copy() if physics is None else physics.reset(cmd.reset)
             source.reset()
         p, x, J_true = tk.task_jacobian(q)
         source.observe(q, x, learn)
@@ -84,7 +91,10 @@ def run_direct(sc: Scenario, seed: int,
             continue
         c = ctrl if learn else test_ctrl
         stepper = steppers.get(c)
-        if stepper is not None:
+        if physics is not None:
+            dx = desired_velocity(x, cmd.target, cmd.t, profile, dt=dt)
+            q = physics.step(c.step(J, dx, q, dt))
+        elif stepper is not None:
             q = stepper(J, x, cmd.target, cmd.t, q)
         else:
             dx = desired_velocity(x, cmd.target, cmd.t, profile, dt=dt)

@@ -29,6 +29,7 @@ from kinlearn.icub.meshes import cache_root, convert_meshes, rewrite_visuals, wr
 from kinlearn.learning.types import FloatArray
 from kinlearn.resources import robots_dir
 from kinlearn.robots import Robot, from_urdf, load_robot
+from kinlearn.urdf_edit import fmt, locked_posture, rpy_to_matrix, weld_joints
 
 CATALOG_ROBOT = "icub-left-arm-neck"
 """The catalog robot whose six joints the servoing scene drives."""
@@ -193,88 +194,6 @@ def load_additions(path: str | Path | None = None) -> Additions:
     return Additions(ball=ball, cameras=cams, source=src)
 
 
-# --- rotations (URDF convention R = Rz(yaw) Ry(pitch) Rx(roll)) ---------------------------------
-
-def rpy_to_matrix(rpy: tuple[float, float, float] | FloatArray) -> FloatArray:
-    """Rotation matrix of URDF roll-pitch-yaw angles [rad]."""
-    r, p, y = (float(v) for v in rpy)
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), \
-        math.sin(y)
-    return np.array([
-        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-        [-sp, cp * sr, cp * cr],
-    ])
-
-
-def matrix_to_rpy(R: FloatArray) -> tuple[float, float, float]:
-    """URDF roll-pitch-yaw [rad] of a rotation matrix (roll 0 at gimbal lock)."""
-    sp = -float(R[2, 0])
-    if abs(sp) >= 1.0 - 1e-12:
-        p = math.copysign(math.pi / 2, sp)
-        return 0.0, p, math.atan2(-float(R[0, 1]), float(R[1, 1]))
-    return (math.atan2(float(R[2, 1]), float(R[2, 2])), math.asin(sp),
-            math.atan2(float(R[1, 0]), float(R[0, 0])))
-
-
-def _axis_rotation(axis: FloatArray, angle: float) -> FloatArray:
-    a = axis / np.linalg.norm(axis)
-    K = np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
-    return np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * (K @ K)
-
-
-def _fmt(v: tuple[float, ...] | FloatArray) -> str:
-    return " ".join(f"{float(x):.12g}" for x in v)
-
-
-# --- URDF rewriting ----------------------------------------------------------------------------
-
-def locked_posture(urdf_root: ET.Element, chain: tuple[str, ...],
-                   locked: dict[str, float]) -> dict[str, float]:
-    """The angle [rad] (or offset [m]) at which each non-chain movable joint is held.
-
-    As :class:`kinlearn.kinematics.Kinematics`: ``locked[name]`` or 0, clipped to the limits.
-    """
-    out = {}
-    for j in urdf_root.iter("joint"):
-        name, kind = j.get("name", ""), j.get("type", "")
-        if name in chain or kind not in ("revolute", "continuous", "prismatic"):
-            continue
-        v = float(locked.get(name, 0.0))
-        lim = j.find("limit")
-        if kind != "continuous" and lim is not None:
-            v = min(max(v, float(lim.get("lower", v))), float(lim.get("upper", v)))
-        out[name] = v
-    return out
-
-
-def weld_joints(urdf_root: ET.Element, posture: dict[str, float]) -> None:
-    """Turn each joint named in ``posture`` into a ``fixed`` joint at that angle, in place."""
-    for j in urdf_root.iter("joint"):
-        name = j.get("name", "")
-        if name not in posture:
-            continue
-        origin = j.find("origin")
-        xyz = np.array([float(v) for v in (origin.get("xyz", "0 0 0") if origin is not None
-                                           else "0 0 0").split()])
-        rpy = [float(v) for v in (origin.get("rpy", "0 0 0") if origin is not None
-                                  else "0 0 0").split()]
-        axis_el = j.find("axis")
-        axis = np.array([float(v) for v in (axis_el.get("xyz", "1 0 0") if axis_el is not None
-                                            else "1 0 0").split()])
-        R = rpy_to_matrix(rpy)
-        if j.get("type") == "prismatic":
-            xyz = xyz + R @ (axis / np.linalg.norm(axis)) * posture[name]
-        else:
-            R = R @ _axis_rotation(axis, posture[name])
-        for child in list(j):
-            if child.tag in ("axis", "limit", "dynamics", "safety_controller", "calibration",
-                             "mimic", "origin"):
-                j.remove(child)
-        j.set("type", "fixed")
-        j.insert(0, ET.Element("origin", xyz=_fmt(xyz), rpy=_fmt(matrix_to_rpy(R))))
-
-
 def _fixed_link(root: ET.Element, name: str, parent: str, xyz: tuple[float, ...],
                 rpy: tuple[float, ...] = (0.0, 0.0, 0.0), mass: float = 0.0) -> ET.Element:
     link = ET.SubElement(root, "link", name=name)
@@ -285,7 +204,7 @@ def _fixed_link(root: ET.Element, name: str, parent: str, xyz: tuple[float, ...]
         ET.SubElement(inertial, "inertia", ixx="1e-6", ixy="0", ixz="0", iyy="1e-6", iyz="0",
                       izz="1e-6")
     joint = ET.SubElement(root, "joint", name=f"{name}_fixed_joint", type="fixed")
-    ET.SubElement(joint, "origin", xyz=_fmt(xyz), rpy=_fmt(rpy))
+    ET.SubElement(joint, "origin", xyz=fmt(xyz), rpy=fmt(rpy))
     ET.SubElement(joint, "parent", link=parent)
     ET.SubElement(joint, "child", link=name)
     return link
@@ -303,7 +222,7 @@ def add_additions(urdf_root: ET.Element, add: Additions) -> None:
     vis = ET.SubElement(ball, "visual", name="ball_visual")
     ET.SubElement(vis, "origin", xyz="0 0 0", rpy="0 0 0")
     ET.SubElement(ET.SubElement(vis, "geometry"), "sphere", radius=f"{b.radius:.12g}")
-    ET.SubElement(ET.SubElement(vis, "material", name="ball_green"), "color", rgba=_fmt(b.rgba))
+    ET.SubElement(ET.SubElement(vis, "material", name="ball_green"), "color", rgba=fmt(b.rgba))
     c = add.cameras
     _fixed_link(urdf_root, CAMERA_FRAMES[0], c.parent, c.left, c.rpy)
     _fixed_link(urdf_root, CAMERA_FRAMES[1], c.parent, c.right, c.rpy)

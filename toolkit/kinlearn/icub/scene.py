@@ -23,7 +23,7 @@ from pydrake.multibody.plant import (
 from pydrake.multibody.tree import PdControllerGains
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 
-from kinlearn.icub.actuation import CommandIntegrator, add_gravity_feedforward
+from kinlearn.systems.actuation import CommandIntegrator, add_gravity_feedforward
 from kinlearn.icub.cameras import HeadCameras, add_head_cameras
 from kinlearn.icub.config import SceneConfig
 from kinlearn.icub.description import (
