@@ -1,12 +1,30 @@
 """The plugin system: discovery, creation, params validation, persistence, the linear baseline."""
 
+import re
 from importlib import metadata
 
 import numpy as np
 import pytest
-from kinlearn.errors import ConfigError, ModelFileError, PluginLoadError, UnknownNameError
+from kinlearn.errors import (
+    ConfigError,
+    KinlearnError,
+    ModelFileError,
+    PluginLoadError,
+    SampleError,
+    UnknownNameError,
+)
 from kinlearn.learners.linear import plugin as linear_plugin
-from kinlearn.learning import LearnerSpec, Sample, create, discover, load, read_header, save
+from kinlearn.learning import (
+    MAX_MAGNITUDE,
+    LearnerSpec,
+    Sample,
+    check_sample,
+    create,
+    discover,
+    load,
+    read_header,
+    save,
+)
 from kinlearn.learning.registry import load_entry_points
 from kinlearn.testing import learner_checks
 
@@ -191,7 +209,7 @@ def test_an_overflowing_sample_or_a_non_finite_state_leaves_the_linear_model_unc
     huge = Sample(np.zeros(3), np.array([1e200, 1.0, 0.0]), np.zeros(2), np.array([1e200, 0.0]))
     with pytest.raises(ValueError, match="overflows the RLS update; rejected"), \
             np.errstate(over="ignore", invalid="ignore"):
-        learner.learn(huge)
+        learner.impl.learn(huge)   # the plugin's own guard (the wrapper refuses it earlier)
     bad = dict(before, P=np.full_like(before["P"], np.nan))
     with pytest.raises(ValueError, match="non-finite"):
         learner.set_state(bad)
@@ -371,3 +389,68 @@ def test_the_egocentric_learner_is_told_which_coordinate_is_an_angle():
     assert ego.source.learner.spec.periodic == (True, False, False)
     cart = parts_of(load_scenario("arm7-cartesian-linear"), 0)
     assert cart.source.learner.spec.periodic == ()
+
+
+@pytest.mark.parametrize("name", ["linear", "rbfn", "xcsf", "lwpr"])
+@pytest.mark.parametrize("what,sample,reason", [
+    ("q far outside", Sample([1e60, 0.0, 0.0], [0.1, 0.1, 0.1], [0, 0], [0.01, 0.01]),
+     "joint 0 at 1e+60 rad, more than one range outside its limits"),
+    ("q one range and a bit out", Sample([3.01, 0.0, 0.0], [0.1, 0.1, 0.1], [0, 0], [0.01, 0.01]),
+     "joint 0 at 3.01 rad"),
+    ("dx overflowing", Sample([0.2, 0.0, 0.0], [0.1, 0.1, 0.1], [0, 0], [1e300, 0.0]),
+     f"an entry of magnitude above {MAX_MAGNITUDE:g}"),
+    ("dq overflowing", Sample([0.2, 0.0, 0.0], [1e300, 0.1, 0.1], [0, 0], [0.0, 0.0]),
+     "magnitude above"),
+    ("NaN", Sample([0.2, np.nan, 0.0], [0.1, 0.1, 0.1], [0, 0], [0.0, 0.0]), "non-finite"),
+])
+def test_samples_no_model_should_learn_are_refused_and_change_nothing(name, what, sample,
+                                                                      reason):
+    learner = create(name, SPEC)
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        q = rng.uniform(-1, 1, 3)
+        dq = rng.normal(0, 0.3, 3)
+        learner.learn(Sample(q, dq, q[:2], dq[:2] + 0.1 * dq[2]))
+    before = learner.get_state()
+    with pytest.raises(SampleError, match=re.escape(reason)) as info:
+        learner.learn(sample)
+    assert isinstance(info.value, KinlearnError) and isinstance(info.value, ValueError)
+    assert f"learner {name!r}" in str(info.value) and "the model is unchanged" in str(info.value)
+    for k, v in learner.get_state().items():
+        np.testing.assert_array_equal(v, before[k])
+    with pytest.raises(SampleError):          # the batch path checks first, too
+        learner.learn_many([Sample(np.zeros(3), np.zeros(3), np.zeros(2), np.zeros(2)), sample])
+    for k, v in learner.get_state().items():
+        np.testing.assert_array_equal(v, before[k])
+
+
+def test_plugins_refuse_such_samples_themselves_through_the_public_check():
+    """What the helper found: XCSF covered forever at q = 1e60; RBFN learned dx = 1e300 into NaN."""
+    for name in ("rbfn", "xcsf"):
+        learner = create(name, SPEC)
+        with pytest.raises(SampleError, match=name):
+            learner.impl.learn(Sample([1e60, 0.0, 0.0], [0.1, 0.1, 0.1], [0, 0], [0.01, 0.01]))
+        with pytest.raises(SampleError):
+            learner.impl.learn(Sample([0.0, 0.0, 0.0], [0.1, 0.1, 0.1], [0, 0], [1e300, 0.0]))
+    ok = Sample([2.9, -2.9, 0.0], [MAX_MAGNITUDE, 0.0, 0.0], [0, 0], [0.0, -MAX_MAGNITUDE])
+    check_sample(ok, SPEC)   # within one range of the limits and at the bound: accepted
+
+
+def test_a_state_with_a_bad_counter_is_refused_before_the_model_changes(tmp_path):
+    for name in ("linear", "rbfn"):
+        learner = create(name, SPEC)
+        learner.learn(Sample([0.1, 0.2, 0.3], [0.3, -0.2, 0.1], [0, 0], [0.1, 0.2]))
+        before = learner.get_state()
+        bad = dict(before, n_samples=np.array([1, 2]))
+        bad["beta"] = before["beta"] + 1.0
+        with pytest.raises(ValueError, match="n_samples must be one non-negative integer"):
+            learner.set_state(bad)
+        for k, v in learner.get_state().items():
+            np.testing.assert_array_equal(v, before[k])
+        path = tmp_path / f"{name}.npz"
+        save(learner, path)
+        data = dict(np.load(path))
+        data["n_samples"] = np.array([1, 2])
+        np.savez(path, **data)
+        with pytest.raises(ModelFileError, match=str(path)):
+            load(path)

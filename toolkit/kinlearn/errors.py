@@ -41,6 +41,10 @@ class PluginError(KinlearnError, ValueError):
     """A plugin's learner broke the plugin API at run time (e.g. a Jacobian of the wrong shape)."""
 
 
+class SampleError(KinlearnError, ValueError):
+    """A sample was refused before it reached a model (which is left unchanged)."""
+
+
 class ModelFileError(KinlearnError, ValueError):
     """A saved model file is corrupt, truncated or not a kinlearn model."""
 

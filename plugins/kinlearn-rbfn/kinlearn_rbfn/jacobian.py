@@ -17,7 +17,7 @@ from collections.abc import Sequence
 
 import numpy as np
 from kinlearn.errors import ConfigError
-from kinlearn.learning import FloatArray, LearnerSpec, Sample
+from kinlearn.learning import FloatArray, LearnerSpec, Sample, check_sample
 
 from kinlearn_rbfn import kernels, updates
 from kinlearn_rbfn.compiled import jit
@@ -188,7 +188,14 @@ class RbfnJacobian:
     # -- learning -------------------------------------------------------------------------
 
     def learn(self, sample: Sample) -> None:
-        """Update every active neuron's local model with (dq, dx) at q."""
+        """Update every active neuron's local model with (dq, dx) at q.
+
+        Raises:
+            kinlearn.errors.SampleError: a sample no model should learn
+                (:func:`kinlearn.learning.check_sample`: its squares would overflow the RLS
+                statistics); nothing changes.
+        """
+        check_sample(sample, self.spec, "rbfn")
         if self._numba:
             used = _learn_one(sample.q, sample.dq, sample.dx, self._lower, self._inv_range,
                               self._axis, self._fcfg, self._normalized_weight, self._trainer,
@@ -203,6 +210,8 @@ class RbfnJacobian:
         """Learn the samples in order (one compiled call for the whole batch)."""
         if not samples:
             return
+        for s in samples:
+            check_sample(s, self.spec, "rbfn")
         if not self._numba:
             for s in samples:
                 self.learn(s)
@@ -289,7 +298,19 @@ class RbfnJacobian:
         arrays = checked(state, {"beta": self.beta.shape, "P": self.P.shape,
                                  "counts": self.counts.shape},
                          "rbfn state", f"{self.params.grid}^{self.spec.n_joints}")
-        self.beta, self.P = arrays["beta"], arrays["P"]
-        self.counts = np.array(state["counts"], dtype=np.int64)
-        self.n_samples = int(state.get("n_samples", 0))
-        self.active_sum = int(state.get("active_sum", 0))
+        counts = np.array(state["counts"], dtype=np.int64)
+        n_samples = _count(state, "n_samples")
+        active_sum = _count(state, "active_sum")
+        # everything checked: only now does the model change
+        self.beta, self.P, self.counts = arrays["beta"], arrays["P"], counts
+        self.n_samples, self.active_sum = n_samples, active_sum
+
+
+def _count(state: dict[str, FloatArray], key: str) -> int:
+    """A non-negative integer counter of a state (0 if absent)."""
+    value = np.asarray(state.get(key, 0))
+    if value.shape != () or value.dtype.kind not in "iuf" or not np.isfinite(value) \
+            or value < 0 or value != np.floor(value):
+        raise ValueError(f"rbfn state: {key} must be one non-negative integer, got "
+                         f"{value!r}")
+    return int(value)

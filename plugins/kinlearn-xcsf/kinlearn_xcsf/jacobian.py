@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from kinlearn.learning import FloatArray, LearnerSpec, Sample
+from kinlearn.learning import FloatArray, LearnerSpec, Sample, check_sample
 
 from kinlearn_xcsf.core import XcsfCore
 from kinlearn_xcsf.params import XcsfParams
@@ -31,7 +31,14 @@ class XcsfJacobian:
         return (np.asarray(q, dtype=np.float64) - self._lo) * self._scale
 
     def learn(self, sample: Sample) -> None:
-        """One XCSF iteration on (normalized q, dq, dx)."""
+        """One XCSF iteration on (normalized q, dq, dx).
+
+        Raises:
+            kinlearn.errors.SampleError: a sample no model should learn
+                (:func:`kinlearn.learning.check_sample`); nothing changes. Without that check
+                a q far outside the box overflows the matching and covering never matches.
+        """
+        check_sample(sample, self.spec, "xcsf")
         self.core.learn_joints(sample.q, self._lo, self._scale, sample.dq, sample.dx)
 
     def learn_many(self, samples: Sequence[Sample]) -> None:

@@ -113,8 +113,12 @@ class LinearJacobian:
                              f"{self.beta.shape}, {self.P.shape}")
         if not (np.isfinite(beta).all() and np.isfinite(P).all()):
             raise ValueError("linear state holds non-finite beta or P")
+        count = np.asarray(state["n_samples"])
+        if count.shape != () or count.dtype.kind not in "iu" or count < 0:
+            raise ValueError(f"linear state: n_samples must be one non-negative integer, got "
+                             f"{count!r}")
         self.beta, self.P = beta.copy(), P.copy()
-        self.n_samples = int(state["n_samples"])
+        self.n_samples = int(count)
 
 
 class LinearRegressor:

@@ -6,15 +6,18 @@ from kinlearn.learning.persistence import load, read_header, save
 from kinlearn.learning.plugin import LearnerPlugin
 from kinlearn.learning.registry import Catalog, PluginInfo, create, create_regressor, discover
 from kinlearn.learning.types import (
+    MAX_MAGNITUDE,
     FloatArray,
     JacobianLearner,
     LearnerSpec,
     RegressionSpec,
     Regressor,
     Sample,
+    check_sample,
 )
 
 __all__ = [
+    "MAX_MAGNITUDE",
     "Catalog",
     "FloatArray",
     "JacobianLearner",
@@ -26,6 +29,7 @@ __all__ = [
     "Regressor",
     "Sample",
     "build_params",
+    "check_sample",
     "create",
     "create_regressor",
     "discover",

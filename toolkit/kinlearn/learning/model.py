@@ -8,8 +8,8 @@ from typing import Any
 
 import numpy as np
 
-from kinlearn.errors import KinlearnError, PluginError
-from kinlearn.learning.types import FloatArray, JacobianLearner, LearnerSpec, Sample
+from kinlearn.errors import KinlearnError, PluginError, SampleError
+from kinlearn.learning.types import FloatArray, JacobianLearner, LearnerSpec, Sample, check_sample
 
 
 def plugin_failed(owner: str, call: str, exc: Exception) -> PluginError:
@@ -21,8 +21,10 @@ def plugin_failed(owner: str, call: str, exc: Exception) -> PluginError:
 class Learner:
     """A plugin's :class:`JacobianLearner` with its name, version, spec and params.
 
-    Every sample is checked before it reaches the plugin: wrong sizes or a
-    non-finite entry raise ``ValueError`` and the model stays unchanged.
+    Every sample is checked before it reaches the plugin: wrong sizes, a non-finite entry,
+    an entry beyond any physical magnitude or a joint angle far outside the limits
+    (:func:`kinlearn.learning.check_sample`) raise :class:`~kinlearn.errors.SampleError` (a
+    ``ValueError``) and the model stays unchanged.
 
     Attributes:
         impl: the plugin's learner object.
@@ -43,15 +45,14 @@ class Learner:
     state_version: int = 1
 
     def check(self, sample: Sample) -> None:
-        """Raise ValueError unless the sample fits the spec and is finite."""
+        """Raise SampleError unless the sample fits the spec (sizes, values)."""
         n, m = self.spec.n_joints, self.spec.n_task
         if sample.q.shape[0] != n or sample.x.shape[0] != m:
-            raise ValueError(
+            raise SampleError(
                 f"sample has q of size {sample.q.shape[0]} and x of size {sample.x.shape[0]}; "
                 f"learner {self.name!r} expects {n} joints and {m} task dimensions"
             )
-        if not sample.is_finite():
-            raise ValueError(f"non-finite sample rejected by learner {self.name!r}: {sample}")
+        check_sample(sample, self.spec, f"learner {self.name!r}")
 
     def learn(self, sample: Sample) -> None:
         """Validate, then update the model with one sample.

@@ -185,6 +185,6 @@ def load(path: str | os.PathLike[str]) -> Learner:
                              f"{learner.state_version}")
     try:
         learner.set_state(arrays)
-    except (KeyError, ValueError, IndexError) as exc:
+    except (KeyError, ValueError, IndexError, TypeError) as exc:
         raise ModelFileError(f"{path}: state does not fit plugin {header['plugin']!r}: {exc}") from exc
     return learner

@@ -28,6 +28,65 @@ def _all_finite(q: FloatArray, dq: FloatArray, x: FloatArray,
     return _finite(q) and _finite(dq) and _finite(x) and _finite(dx)
 
 
+MAX_MAGNITUDE = 1e100
+"""Largest |entry| a sample may hold. No physical velocity or position comes near it; beyond
+it the squares and products of a learner's statistics overflow (``1e100 ** 2`` times a
+covariance still fits a float64, ``1e200 ** 2`` does not)."""
+
+
+@numba.njit(cache=True)
+def _bounded(v: FloatArray) -> bool:  # pragma: no cover - compiled
+    for i in range(v.shape[0]):
+        if not abs(v[i]) <= MAX_MAGNITUDE:   # also False for NaN
+            return False
+    return True
+
+
+@numba.njit(cache=True)
+def _sample_fault(q: FloatArray, dq: FloatArray, x: FloatArray, dx: FloatArray,
+                  lower: FloatArray, upper: FloatArray) -> int:  # pragma: no cover - compiled
+    """0: fine; 1: a non-finite entry; 2: an entry above MAX_MAGNITUDE; 3 + i: q[i] further
+    than one joint range outside the joint box (lower - range, upper + range)."""
+    if not _all_finite(q, dq, x, dx):
+        return 1
+    if not (_bounded(q) and _bounded(dq) and _bounded(x) and _bounded(dx)):
+        return 2
+    for i in range(q.shape[0]):
+        r = upper[i] - lower[i]
+        if q[i] < lower[i] - r or q[i] > upper[i] + r:
+            return 3 + i
+    return 0
+
+
+def check_sample(sample: Sample, spec: LearnerSpec, owner: str = "learner") -> None:
+    """Refuse a sample no model should learn, before anything changes (about 1 us, compiled).
+
+    Refused: a non-finite entry; an entry whose magnitude exceeds :data:`MAX_MAGNITUDE`; a
+    joint angle further than one joint range outside the spec's limits (a sample from some
+    other robot or a unit error: normalized it lies outside [-1, 2]). Sizes are the caller's
+    check. Plugins may call it in their own ``learn`` (the toolkit's wrapper always does).
+
+    Raises:
+        kinlearn.errors.SampleError: naming ``owner``, what is wrong and the sample.
+    """
+    from kinlearn.errors import SampleError
+
+    code = _sample_fault(sample.q, sample.dq, sample.x, sample.dx, spec.lower_array,
+                         spec.upper_array)
+    if code == 0:
+        return
+    if code == 1:
+        why = "a non-finite entry"
+    elif code == 2:
+        why = f"an entry of magnitude above {MAX_MAGNITUDE:g}"
+    else:
+        i = code - 3
+        lo, hi = spec.joint_lower[i], spec.joint_upper[i]
+        why = (f"joint {i} at {sample.q[i]:.6g} rad, more than one range outside its limits "
+               f"[{lo:.6g}, {hi:.6g}]")
+    raise SampleError(f"{owner}: sample refused ({why}), the model is unchanged: {sample}")
+
+
 def _vector(name: str, value: object, size: int | None = None) -> FloatArray:
     arr = np.asarray(value, dtype=np.float64).reshape(-1)
     if size is not None and arr.shape[0] != size:
@@ -102,6 +161,18 @@ class LearnerSpec:
             raise ValueError(f"periodic needs n_task = {self.n_task} entries (or none), "
                              f"got {len(flags)}: {self.periodic!r}")
         object.__setattr__(self, "periodic", flags if any(flags) else ())
+        object.__setattr__(self, "_lower", np.array(lo))
+        object.__setattr__(self, "_upper", np.array(hi))
+
+    @property
+    def lower_array(self) -> FloatArray:
+        """joint_lower as an array [rad] (read-only use)."""
+        return self._lower  # type: ignore[attr-defined, no-any-return]
+
+    @property
+    def upper_array(self) -> FloatArray:
+        """joint_upper as an array [rad] (read-only use)."""
+        return self._upper  # type: ignore[attr-defined, no-any-return]
 
     def is_periodic(self, i: int) -> bool:
         """Whether task coordinate ``i`` is an angle modulo 2 pi."""
