@@ -1,3 +1,6 @@
+# Session 2's study protocol: the joint-centre constraint at gain 1 in the test phases too
+# (no protocol.test_secondary_gain; docs/results.md, "The joint-centre constraint in the test
+# phases"). The shipped scenarios test at 0.1: add --set protocol.test_secondary_gain=0.1.
 description: arm7, cartesian task space, RBFN 3^7, sigma 0.3, trained on the network's error (gradient rule, beyond the thesis)
 robot: {name: arm7}
 task_space: {kind: cartesian}
