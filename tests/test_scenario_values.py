@@ -329,3 +329,12 @@ def test_the_analytic_source_takes_no_params(tmp_path):
 
     with pytest.raises(ConfigError, match="'analytic' .* takes no parameters"):
         load_scenario("arm7-cartesian-analytic", {"learner.params.sigma": 0.3})
+
+
+def test_an_unknown_qp_solver_and_a_name_that_is_a_path_are_refused_at_load(tmp_path):
+    msg, exc, path = _error(tmp_path, {"controller.kind": "qp", "controller.solver": "nosuch"})
+    assert str(path) in msg and "controller.solver must be an installed QP solver" in msg
+    assert "'nosuch'" in msg and "box" in msg and exc.field == "controller.solver"
+    for name in ("a/../../b", "../x", "/abs"):
+        msg, exc, path = _error(tmp_path, {"name": name})
+        assert "name must be letters, digits" in msg and exc.field == "name"

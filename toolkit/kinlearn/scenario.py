@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
+import re
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -409,6 +410,7 @@ def scenario_from_dict(data: dict[str, Any], *, source: str = "<dict>") -> Scena
 
 
 _GT0, _GE0 = "> 0", ">= 0"
+_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9._-]*")
 _RANGES: tuple[tuple[str, str, str, str], ...] = (
     # dotted key, bound, unit, note (for the message)
     ("runs", _GT0, "", ""),
@@ -473,6 +475,13 @@ def _check_values(sc: Scenario, source: str) -> None:
         if c.rho + c.w0 <= 0:
             raise _bad(source, "controller.rho", c.rho,
                        "> 0 when controller.w0 is 0 (rho + w0 > 0: a strictly convex QP)")
+    if c.kind == "qp":
+        from kinlearn.control.qp_backends import _accepted, available_solvers
+
+        if c.solver is not None and c.solver not in _accepted():
+            raise _bad(source, "controller.solver", c.solver,
+                       "an installed QP solver: " + ", ".join(available_solvers()),
+                       "see docs/controllers.md")
     gain = sc.protocol.test_secondary_gain
     if gain is not None and c.secondary != "center":
         raise _bad(source, "protocol.test_secondary_gain", gain,
@@ -482,6 +491,9 @@ def _check_values(sc: Scenario, source: str) -> None:
     vp = sc.task_space.viewpoint
     if len(vp) != 3 or not all(math.isfinite(v) for v in vp):
         raise _bad(source, "task_space.viewpoint", vp, "3 finite numbers [x, y, z] in m")
+    if sc.name and not _NAME.fullmatch(sc.name):
+        raise _bad(source, "name", sc.name, "letters, digits, '.', '_' and '-' (no path)",
+                   "it names the results folder results/<name>")
     pl = sc.plant
     ratio = pl.dt / pl.time_step
     if pl.kind == "physics" and abs(ratio - round(ratio)) > 1e-9:

@@ -363,7 +363,7 @@ def _resolve(args: argparse.Namespace, name: str) -> tuple[Scenario, Path]:
     if getattr(args, "engine", None):
         overrides["engine"] = args.engine
     sc = load_scenario(name, overrides)
-    out = Path(args.out) if args.out else Path("results") / sc.name
+    out = Path(args.out) if args.out else Path("results") / (sc.name or "unnamed")
     return sc, out
 
 
