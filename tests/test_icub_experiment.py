@@ -195,3 +195,15 @@ def test_a_reset_cut_short_by_the_test_is_finished_before_training_goes_on(tmp_p
     # the test teleports to its own postures; the last teleport puts training back: at home
     assert np.allclose(calls["teleport"][-1], home)
     assert result["final"]["gr"] == 100.0
+
+
+def test_an_icub_scenario_file_with_a_key_given_twice_is_refused(tmp_path):
+    from kinlearn.errors import ConfigError
+    from kinlearn.resources import scenarios_dir
+
+    text = (scenarios_dir() / "icub-visual-servoing-analytic.yaml").read_text()
+    path = tmp_path / "twice.yaml"
+    path.write_text(text + "\nseed: 5\nseed: 7\n")
+    with pytest.raises(ConfigError, match="appears twice") as info:
+        load_icub_scenario(str(path))
+    assert str(path) in str(info.value)

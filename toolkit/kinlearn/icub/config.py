@@ -17,7 +17,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from kinlearn.errors import ConfigError
 from kinlearn.icub.servo import ServoConfig
@@ -329,10 +328,9 @@ def load_icub_scenario(scenario: str | Path | dict[str, Any],
             from kinlearn.scenario import find_scenario
 
             path = find_scenario(str(scenario))
-        try:
-            data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
-        except yaml.YAMLError as exc:
-            raise ConfigError(f"{path}: not valid YAML: {exc}", source=str(path)) from exc
+        from kinlearn.scenario import read_yaml
+
+        data = read_yaml(path)   # the arm scenarios' reader: a key given twice is an error
         source, stem = str(path), path.stem
     data = _deep_copy(data)
     data.setdefault("name", stem or "icub-visual-servoing")
