@@ -126,12 +126,19 @@ def test_physics_settings_out_of_range_are_refused(tmp_path, key, value, bound):
     assert str(path) in msg and f"{key} must be {bound}" in msg and exc.field == key
 
 
-def test_chain_keys_without_a_urdf_are_rejected(tmp_path):
+def test_a_catalog_robot_takes_a_chain_of_its_own_and_bad_names_are_refused_at_load(tmp_path):
     msg, exc, path = _error(tmp_path, {"robot.joints": ["a", "b"]})
-    assert str(path) in msg and "robot.joints = ['a', 'b']" in msg and "robot.urdf" in msg
-    assert "'arm7'" in msg and exc.field == "robot.joints"
+    assert str(path) in msg and "joint(s) a, b not found among movable joints" in msg
+    assert exc.field == "robot.joints"
     msg, exc, _ = _error(tmp_path, {"robot.ee_frame": "nope"})
-    assert "robot.ee_frame = 'nope'" in msg and exc.field == "robot.ee_frame"
+    assert "ee_frame 'nope' is not a link of the URDF" in msg and exc.field == "robot.ee_frame"
+    # panda's first four joints, to the link after them: a 4-joint chain of the same URDF
+    joints = ["panda_joint1", "panda_joint2", "panda_joint3", "panda_joint4"]
+    sc = load_scenario(str(_write(tmp_path, {"robot.name": "panda", "robot.joints": joints,
+                                             "robot.ee_frame": "panda_link5"}, "ok.yaml")))
+    robot = parts_of(sc, 0).robot
+    assert robot.joints == tuple(joints) and robot.ee_frame == "panda_link5"
+    assert robot.n_joints == 4 and robot.name == "panda"
 
 
 def test_unknown_robot_and_incomplete_urdf_chain_name_the_key(tmp_path):

@@ -196,3 +196,23 @@ def load_robot(name: str) -> Robot:
         ref_frame=e.get("ref_frame"), default=e.get("default"), locked=e.get("locked"),
         name=name, summary=e.get("summary", ""),
     )
+
+
+def catalog_chain(name: str, joints: list[str] | tuple[str, ...] | None = None,
+                  ee_frame: str | None = None) -> Robot:
+    """A catalog robot with another chain of its URDF: other joints, another end effector.
+
+    Root, reference frame and the locked posture of the other joints stay the catalog's; the
+    default posture too when the joints do (else the centre of their ranges).
+
+    Raises:
+        UnknownNameError: not a catalog robot. ConfigError: a joint or frame the URDF lacks.
+    """
+    base = load_robot(name)
+    if not joints and not ee_frame:
+        return base
+    same = not joints or tuple(joints) == base.joints
+    return from_urdf(base.urdf, joints=tuple(joints or base.joints),
+                     ee_frame=ee_frame or base.ee_frame, root=base.root,
+                     ref_frame=base.ref_frame, default=list(base.default) if same else None,
+                     locked=base.locked, name=base.name, summary=base.summary)

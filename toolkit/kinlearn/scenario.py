@@ -31,9 +31,10 @@ class RobotConfig:
     Attributes:
         name: catalog name (``kinlearn robots``), e.g. ``arm7``.
         urdf: path of a URDF of your own (then ``joints`` and ``ee_frame`` are required).
-        joints: chain joints of that URDF, in order (only with ``urdf``: a catalog robot has
-            its own chain, and setting them for it is an error).
-        ee_frame: end-effector frame of that URDF (only with ``urdf``, as ``joints``).
+        joints: chain joints of that URDF, in order; with a catalog robot: another chain of
+            its URDF (default: the catalog's).
+        ee_frame: end-effector frame of that URDF; with a catalog robot: another end effector
+            (default: the catalog's).
     """
 
     name: str = "arm7"
@@ -506,14 +507,6 @@ def _check_values(sc: Scenario, source: str) -> None:
 def _check_robot(sc: Scenario, source: str) -> None:
     r = sc.robot
     if r.urdf is None:
-        for key in ("joints", "ee_frame"):
-            value = getattr(r, key)
-            if value is not None:
-                raise ConfigError(
-                    f"{source}: robot.{key} = {value!r} is used only with robot.urdf (a URDF of "
-                    f"your own); the catalog robot {r.name!r} has its own chain (see `kinlearn "
-                    f"robots`): remove robot.{key} or set robot.urdf", source=source,
-                    field=f"robot.{key}", value=value, expected="null without robot.urdf")
         names = catalog_names()
         if r.name not in names:
             close = difflib.get_close_matches(r.name, names, n=1)
@@ -529,12 +522,17 @@ def _check_robot(sc: Scenario, source: str) -> None:
                 raise ConfigError(f"{source}: robot.urdf = {r.urdf!r} needs robot.{key} (its "
                                   f"chain's {what})", source=source, field=f"robot.{key}",
                                   value=getattr(r, key), expected=what)
+    from kinlearn.experiment.setup import robot_of
+
+    try:   # the chain exists (URDF file, joints, frames): found now, not inside a run
+        robot = robot_of(sc)
+    except ConfigError as exc:
+        raise ConfigError(f"{source}: robot: {exc}", source=source,
+                          field=exc.field and f"robot.{exc.field}", value=exc.value,
+                          expected=exc.expected) from exc
     c = sc.controller
     if c.secondary != "posture" and c.kind != "qp":
         return
-    from kinlearn.experiment.setup import robot_of
-
-    robot = robot_of(sc)
     if c.secondary == "posture":
         n = robot.n_joints
         if c.posture_joint >= n:
@@ -641,6 +639,11 @@ def model_robot_fields(sc: Scenario) -> dict[str, Any]:
     if sc.robot.urdf:
         return {"robot": str(Path(sc.robot.urdf).resolve()),
                 "joints": list(sc.robot.joints or []), "ee_frame": sc.robot.ee_frame}
+    if sc.robot.joints or sc.robot.ee_frame:   # a catalog robot with a chain of its own
+        from kinlearn.robots import catalog_chain
+
+        r = catalog_chain(sc.robot.name, sc.robot.joints, sc.robot.ee_frame)
+        return {"robot": sc.robot.name, "joints": list(r.joints), "ee_frame": r.ee_frame}
     return {"robot": sc.robot.name}
 
 
@@ -667,6 +670,13 @@ def check_model_header(sc: Scenario, header: dict[str, Any], model: str, source:
     checks: list[tuple[str, str, Any]] = [("task_space", "task_space.kind", sc.task_space.kind)]
     if not sc.robot.urdf:
         checks.insert(0, ("robot", "robot.name", sc.robot.name))
+        if "joints" in extra or sc.robot.joints or sc.robot.ee_frame:   # a chain of its own
+            from kinlearn.robots import load_robot
+
+            base = load_robot(sc.robot.name)
+            ours = model_robot_fields(sc)
+            checks[1:1] = [("joints", "robot.joints", ours.get("joints", list(base.joints))),
+                           ("ee_frame", "robot.ee_frame", ours.get("ee_frame", base.ee_frame))]
     elif "joints" in extra:   # a URDF run's header: the URDF's path and its chain
         ours = model_robot_fields(sc)
         checks[:0] = [("robot", "robot.urdf", ours["robot"]),

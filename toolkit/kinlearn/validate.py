@@ -11,9 +11,7 @@ from kinlearn.errors import ConfigError
 from kinlearn.jacobian_metrics import errors_at
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.learning import load, read_header
-from kinlearn.robots import from_urdf, load_robot
-
-
+from kinlearn.robots import catalog_chain, catalog_names, from_urdf, load_robot
 
 REGION_ARM = "joint box shrunk by 10% per side (where the arm's tasks are generated)"
 REGION_SERVO = ("joint box shrunk by 10% per side; the iCub experiment trains only near its home "
@@ -45,8 +43,11 @@ def validate_model(path: str | Path, *, robot: str | None = None, task_space: st
     kind = task_space or extra.get("task_space", "cartesian")
     from kinlearn.icub.description import SERVO_ROBOT, servo_robot
 
-    if robot is None and extra.get("joints") and extra.get("ee_frame"):   # a URDF run's chain
-        r = from_urdf(robot_name, joints=extra["joints"], ee_frame=extra["ee_frame"])
+    if robot is None and extra.get("joints") and extra.get("ee_frame"):   # a chain of its own
+        if robot_name in catalog_names():   # of a catalog robot's URDF
+            r = catalog_chain(robot_name, extra["joints"], extra["ee_frame"])
+        else:                               # of a URDF of the user's
+            r = from_urdf(robot_name, joints=extra["joints"], ee_frame=extra["ee_frame"])
     elif robot_name == SERVO_ROBOT:   # the iCub experiment's chain: the ball in the head frame
         r = servo_robot()
     else:

@@ -14,20 +14,20 @@ from kinlearn.experiment.samples import SampleBuilder
 from kinlearn.experiment.sources import AnalyticSource, JacobianSource, LearnedSource
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.learning import Learner, create, load, params_to_dict, read_header
-from kinlearn.robots import Robot, from_urdf, load_robot
+from kinlearn.robots import Robot, catalog_chain, from_urdf
 from kinlearn.scenario import Scenario, check_model_header, learner_params_error
 from kinlearn.tasks import TaskStream, test_set
 
 
 def robot_of(sc: Scenario) -> Robot:
-    """The scenario's robot (catalog name or URDF path)."""
+    """The scenario's robot: a catalog robot (its own chain if robot.joints / ee_frame) or a URDF."""
     r = sc.robot
     if r.urdf:
         if not r.joints or not r.ee_frame:
             raise ConfigError("robot.urdf needs robot.joints and robot.ee_frame",
                               field="robot.joints", expected="a list of joint names")
         return from_urdf(r.urdf, joints=r.joints, ee_frame=r.ee_frame)
-    return load_robot(r.name)
+    return catalog_chain(r.name, r.joints, r.ee_frame)
 
 
 def task_kinematics_of(sc: Scenario, robot: Robot | None = None) -> TaskKinematics:
