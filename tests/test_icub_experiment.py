@@ -25,7 +25,8 @@ def test_run_writes_the_results_folder(tmp_path):
     assert final["gr"] == 100.0 and final["resets"] == 0.0
     assert final["pe"] > 95.0 and final["ae_deg"] < 10.0
     for name in ("scenario.yaml", "summary.json", "runs/000/curve.csv", "runs/000/result.json",
-                 "runs/000/asterisk.npz", "figures/asterisk.png", "figures/curve.png"):
+                 "runs/000/asterisk.npz", "figures/asterisk.png", "figures/curve.png",
+                 "figures/final_boxplots.png"):
         assert (tmp_path / name).is_file(), name
     header = (tmp_path / "runs/000/curve.csv").read_text().splitlines()[0].split(",")
     assert header == list(CURVE)
@@ -207,3 +208,20 @@ def test_an_icub_scenario_file_with_a_key_given_twice_is_refused(tmp_path):
     with pytest.raises(ConfigError, match="appears twice") as info:
         load_icub_scenario(str(path))
     assert str(path) in str(info.value)
+
+
+def test_icub_scenario_checks_and_the_resolved_learner_params():
+    from kinlearn.errors import ConfigError
+    from kinlearn.icub.config import scenario_dict
+    from kinlearn.learning import discover
+
+    with pytest.raises(ConfigError, match="'analytic'.*takes no parameters"):
+        load_icub_scenario("icub-visual-servoing-analytic", {"learner.params": {"foo": 1}})
+    with pytest.raises(ConfigError, match="scene.kp = 'abc' has the wrong type; expected a number"):
+        load_icub_scenario("icub-visual-servoing-analytic", {"scene.kp": "abc"})
+    sc = load_icub_scenario("icub-visual-servoing-xcsf")
+    params = scenario_dict(sc)["learner"]["params"]
+    import dataclasses
+
+    fields = {f.name for f in dataclasses.fields(discover().plugins["xcsf"].plugin.params)}
+    assert set(params) == fields and len(sc.learner.params) < len(fields)

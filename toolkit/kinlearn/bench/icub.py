@@ -52,8 +52,8 @@ def _opt(args: argparse.Namespace, name: str, default: Any) -> Any:
     return default if value is None else value
 
 
-def time_session(sc: Any, ticks: int) -> tuple[float, int]:
-    """Seconds and steps of ``ticks`` control steps of the experiment's session loop."""
+def time_session(sc: Any, ticks: int) -> tuple[float, int, int]:
+    """Seconds, steps and the learner's n_rfs after ``ticks`` steps of the session loop."""
     from kinlearn.icub.session import ServoSession
 
     s = ServoSession(sc, 0)
@@ -67,7 +67,8 @@ def time_session(sc: Any, ticks: int) -> tuple[float, int]:
         if res.lost:
             s.go_home()
         k += 1
-    return time.perf_counter() - t0, s.ticks - n0
+    wall = time.perf_counter() - t0
+    return wall, s.ticks - n0, 0 if s.learner is None else int(s.learner.n_rfs)
 
 
 def time_diagram(sc: Any, mode: str, ticks: int) -> float:
@@ -193,7 +194,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         n = ticks if mode == "ideal" else rticks
         sess, diag = [], []
         for _ in range(repeats):
-            wall, steps = time_session(sc, n)
+            wall, steps, n_rfs = time_session(sc, n)
             sess.append(steps / wall)
             diag.append(n / time_diagram(sc, mode, n))
         out["modes"][mode] = {
@@ -204,9 +205,13 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     out.update(time_renders(int(_opt(args, "renders", 20))))
     out["ms_per_physics_step"] = time_physics(base, ticks)
     out["steps_per_s"] = out["modes"][modes[0]]["steps_per_s"] if modes else None
-    out["n_rfs"] = 0 if base.learner.name == "analytic" else None
-    plugins = () if base.learner.name in ("analytic", "linear") else (
-        f"kinlearn-{base.learner.name}",)
+    out["n_rfs"] = n_rfs if modes else None   # the learner after the last timed session
+    plugins: tuple[str, ...] = ()
+    if base.learner.name != "analytic":
+        from kinlearn.learning import discover
+
+        info = discover().plugins.get(base.learner.name)
+        plugins = (info.distribution,) if info is not None else ()
     out["memory"] = memory_info()
-    out["machine"] = machine_info(plugins)
+    out.update(machine_info(plugins))   # top level, as every other benchmark's JSON
     return out

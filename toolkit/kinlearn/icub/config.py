@@ -219,6 +219,11 @@ def _check_values(sc: IcubScenario, source: str) -> None:
                           "[m] (x backward, y right, z up)", source=source,
                           field="asterisk.center", value=center, expected="[x, y, z] in m")
     if sc.learner.name == "analytic":
+        if sc.learner.params:
+            raise ConfigError(f"{source}: learner.name 'analytic' (Pinocchio's Jacobian) takes "
+                              f"no parameters, got learner.params = {sc.learner.params!r}",
+                              source=source, field="learner.params", value=sc.learner.params,
+                              expected="{}")
         return
     from kinlearn.learning import build_params
     from kinlearn.scenario import installed_learner, learner_params_error
@@ -230,11 +235,15 @@ def _check_values(sc: IcubScenario, source: str) -> None:
         raise learner_params_error(exc, sc.learner.params, source) from None
 
 
+_TYPE_NAMES = {bool: "true or false", int: "a whole number", float: "a number",
+               str: "a string"}
+
+
 def _coerce(value: Any, tp: Any, dotted: str, source: str) -> Any:
     origin = typing.get_origin(tp)
-    bad = ConfigError(f"{source}: {dotted} = {value!r} has the wrong type; expected "
-                      f"{str(tp).replace('typing.', '')}", source=source, field=dotted,
-                      value=value, expected=str(tp))
+    what = _TYPE_NAMES.get(tp, str(tp).replace("typing.", ""))
+    bad = ConfigError(f"{source}: {dotted} = {value!r} has the wrong type; expected {what}",
+                      source=source, field=dotted, value=value, expected=what)
     if tp is bool:
         if not isinstance(value, bool):
             raise bad
@@ -352,5 +361,13 @@ def _deep_copy(data: Any) -> Any:
 
 
 def scenario_dict(sc: IcubScenario) -> dict[str, Any]:
-    """The fully resolved scenario as plain data."""
-    return dataclasses.asdict(sc)
+    """The fully resolved scenario as plain data (the learner's params with every default)."""
+    out = dataclasses.asdict(sc)
+    if sc.learner.name != "analytic":
+        from kinlearn.learning import build_params, discover, params_to_dict
+
+        info = discover().plugins.get(sc.learner.name)
+        if info is not None:   # checked at load; a plugin gone since then keeps the given keys
+            out["learner"]["params"] = params_to_dict(build_params(
+                info.plugin.params, sc.learner.params, owner=f"learner {sc.learner.name!r}"))
+    return out

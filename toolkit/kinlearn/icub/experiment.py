@@ -261,7 +261,12 @@ def _summarize_into(out: Path, name: str, results: list[dict[str, Any]]) -> dict
     """summary.json and the figures of ``results``; returns the summary."""
     summary = summarize(name, results)
     _write_json(out / "summary.json", summary)
+    from kinlearn.experiment.report import make_figures as report_figures
     from kinlearn.icub.figures import make_figures
 
-    make_figures(out)
+    make_figures(out)          # asterisk and curve of run 0 (thesis Fig. 9.5, 9.6)
+    try:                       # the final box plots and mean curves, as every results folder
+        report_figures(out)
+    except Exception as exc:  # noqa: BLE001 - figures must not lose the numbers
+        print(f"kinlearn: box plots not written: {exc}", file=sys.stderr)
     return summary
