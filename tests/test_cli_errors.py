@@ -189,3 +189,143 @@ def test_bench_warmup_and_seed_must_not_be_negative(capsys):
     assert "--warmup must be an integer >= 0, got -5" in capsys.readouterr().err
     assert main(["bench", "learner", "linear", "--seed", "-1"]) == 2
     assert "--seed must be an integer >= 0, got -1" in capsys.readouterr().err
+
+
+CURVE = "train_step,gr,pe,ae_deg,steps,n_rfs,jac_err\n100,50,90,5,10,1,0.1\n200,60,91,4,9,1,0.1\n"
+
+
+def _results(folder, final=None, stats=None, curve=CURVE):
+    """A tiny results folder: summary.json of one run (seed 0), runs/000/curve.csv."""
+    metrics = {"gr": 50.0, "pe": 90.0, "ae_deg": 5.0, "steps": 10.0}
+    summary = {"scenario": "fake", "runs": [{"seed": 0, "index": 0,
+                                             "final": {**metrics, **(final or {})}}]}
+    for stat in ("median", "q25", "q75", "min", "max"):
+        summary[stat] = {**metrics, **(stats or {}).get(stat, {})}
+    (folder / "runs" / "000").mkdir(parents=True)
+    (folder / "summary.json").write_text(json.dumps(summary))
+    (folder / "runs" / "000" / "curve.csv").write_text(curve)
+    return folder
+
+
+@pytest.mark.parametrize("final, stats, message", [
+    ({"gr": "x"}, None, 'runs[0].final.gr = "x"; expected a number'),
+    (None, {"median": {"gr": None}}, "median.gr = null; expected a number"),
+])
+def test_compare_names_the_summary_field_of_the_wrong_type(tmp_path, capsys, final, stats,
+                                                           message):
+    a, b = _results(tmp_path / "a"), _results(tmp_path / "b", final, stats)
+    assert main(["compare", str(a), str(b)]) == 2
+    err = capsys.readouterr().err
+    assert f"{b / 'summary.json'}: {message}" in err and "Traceback" not in err
+
+
+def test_a_non_numeric_curve_value_names_the_file_line_and_column(tmp_path, capsys):
+    a = _results(tmp_path / "a")
+    b = _results(tmp_path / "b", curve=CURVE.replace("100,50,", "100,abc,"))
+    curve = b / "runs" / "000" / "curve.csv"
+    assert main(["compare", str(a), str(b), "--figure", str(tmp_path / "c.png")]) == 2
+    assert f"{curve}: line 2, column 'gr' = 'abc'; expected a number" in capsys.readouterr().err
+    assert main(["report", str(b)]) == 2
+    err = capsys.readouterr().err
+    assert "a corrupt results file" in err and f"{curve}: line 2, column 'gr' = 'abc'" in err
+
+
+def test_report_names_the_corrupt_summary_field(tmp_path, capsys):
+    b = _results(tmp_path / "b", {"gr": "x"})
+    assert main(["report", str(b)]) == 2
+    err = capsys.readouterr().err
+    assert f"{b / 'summary.json'}: runs[0].final.gr = \"x\"" in err and "TypeError" not in err
+
+
+def test_retest_of_a_summary_without_runs_is_an_error(tmp_path, capsys):
+    from kinlearn.learning import save
+    from kinlearn.robots import load_robot
+
+    (tmp_path / "runs" / "000").mkdir(parents=True)
+    (tmp_path / "scenario.yaml").write_text("robot: {name: arm7}\nlearner: {name: linear}\n")
+    save(create("linear", load_robot("arm7").spec(n_task=3, seed=0)),
+         tmp_path / "runs" / "000" / "model.npz")
+    (tmp_path / "summary.json").write_text('{"scenario": "fake", "runs": []}')
+    assert main(["retest", str(tmp_path), "--no-progress"]) == 2
+    captured = capsys.readouterr()
+    assert f"{tmp_path / 'summary.json'}: no finished runs in {tmp_path}" in captured.err
+    assert "nan" not in captured.out and "RuntimeWarning" not in captured.err
+
+
+FA = ["bench", "fa", "--learner", "rbfn", "--function", "sine", "--dims", "2", "--iterations",
+      "200", "--eval-every", "100", "--runs", "1", "--quiet"]
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--reach-by", "100,abc"], "--reach-by '100,abc': 'abc' is not an iteration"),
+    (["--noise", "nan"], "--noise must be a finite number >= 0, got nan"),
+    (["--noise", "inf"], "--noise must be a finite number >= 0, got inf"),
+    (["--noise", "-1"], "--noise must be a finite number >= 0, got -1.0"),
+    (["--function", "linear", "--gamma", "nan"], "--gamma must be a finite number, got nan"),
+    (["--test-points", "0", "--measure", "test"], "--measure test needs a test set"),
+])
+def test_bench_fa_refuses_bad_values_by_option(extra, message, capsys):
+    assert main([*FA, *extra]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_bench_fa_with_no_test_points_reports_the_training_error_only(tmp_path, capsys):
+    out = tmp_path / "fa.json"
+    assert main([*FA, "--test-points", "0", "--json", str(out)]) == 0
+    data = json.loads(out.read_text())
+    assert data["test_points"] == 0
+    assert set(data["variants"]["default"]["final"]) == {"train_error", "n_rfs"}
+
+
+@pytest.mark.parametrize("text, message", [
+    ("{not json", "is not valid JSON"),
+    ("[1, 2]", ": a JSON array; expected a JSON object written by `kinlearn bench fa --json`"),
+    ('{"protocol": "curves"}', ": reach_checkpoints = null; expected a list of iterations"),
+])
+def test_bench_fa_from_json_names_the_bad_file(tmp_path, capsys, text, message):
+    path = tmp_path / "a.json"
+    path.write_text(text)
+    assert main(["bench", "fa", "--from-json", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert f"--from-json: {path}" in err and message in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["diagram", "--engines", ""], "--engines '': no engine; expected comma-separated engines"),
+    (["diagram", "--engines", "direct,foo"], "--engines 'direct,foo': 'foo' is not an engine"),
+    (["diagram", "--scenario", "nosuch"], "--scenario 'nosuch': unknown scenario 'nosuch'"),
+    (["diagram", "--scenario", "arm7-cartesian-linear"],
+     "--scenario 'arm7-cartesian-linear': an arm scenario"),
+    (["control", "--robots", ""], "--robots '': no robot; expected comma-separated catalog"),
+    (["control", "--robots", "arm7,arm8"], "--robots 'arm7,arm8': 'arm8' is not a catalog robot"),
+    (["control", "--controllers", "svd,qp:"], "--controllers 'svd,qp:': 'qp:' is not a controller"),
+    (["control", "--controllers", "qp:nosuch"],
+     "--controllers 'qp:nosuch': QP solver 'nosuch' is not a known QP solver"),
+])
+def test_bench_lists_are_checked_before_any_timing(argv, message, capsys):
+    assert main(["bench", *argv]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_an_output_path_that_is_a_folder_is_named(tmp_path, capsys):
+    a, b = _results(tmp_path / "a"), _results(tmp_path / "b")
+    folder = tmp_path / "out"
+    folder.mkdir()
+    for argv, option in ((["compare", str(a), str(b), "--json", str(folder)], "--json"),
+                         (["compare", str(a), str(b), "--figure", str(folder)], "--figure"),
+                         (["retest", str(a), "--figure", str(folder)], "--figure"),
+                         (["bench", "learner", "linear", "--json", str(folder)], "--json")):
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert f"{option} {folder}: is a folder" in err and ".tmp" not in err, argv
+    (a / "report.html").mkdir()  # a file the command writes itself: the error names it
+    assert main(["report", str(a)]) == 2
+    err = capsys.readouterr().err
+    assert err.strip().endswith(f"Is a directory: {a / 'report.html'}") and ".tmp" not in err
+
+
+def test_learner_set_errors_name_learner_set(capsys):
+    assert main(["retest", "somewhere", "--learner-set", "=3"]) == 2
+    assert "--learner-set expects KEY=VALUE, got '=3'" in capsys.readouterr().err
+    assert main(["retest", "somewhere", "--learner-set", "k=[1,"]) == 2
+    assert "--learner-set value '[1,' is not valid YAML" in capsys.readouterr().err

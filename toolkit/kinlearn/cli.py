@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import math
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
-from kinlearn.errors import KinlearnError
+from kinlearn.errors import ConfigError, KinlearnError
 
 
 class _Formatter(argparse.HelpFormatter):
@@ -43,11 +45,18 @@ _seed = _int_at_least(0)
 
 
 # Options of the benchmarks that count something: each must be >= 1 (checked after parsing,
-# so that every benchmark module keeps declaring its own options).
+# so that every benchmark module keeps declaring its own options). `bench fa --test-points 0`
+# is meaningful: no test set, the training error only.
 _BENCH_COUNTS = ("repeats", "runs", "iterations", "ticks", "samples", "train_steps", "renders",
-                 "test_points", "eval_every", "n", "workers", "grid", "solves", "tasks")
-_BENCH_NON_NEGATIVE = ("warmup", "seed", "check", "rendered_ticks")
+                 "eval_every", "n", "workers", "grid", "solves", "tasks")
+_BENCH_NON_NEGATIVE = ("warmup", "seed", "check", "rendered_ticks", "test_points")
 _BENCH_BOUNDS = ((_BENCH_COUNTS, 1, "a positive integer"), (_BENCH_NON_NEGATIVE, 0, "an integer >= 0"))
+# Real-valued options of the benchmarks: each must be finite and within its bound.
+_BENCH_REALS = (("noise", "a finite number >= 0", lambda v: v >= 0),
+                ("gamma", "a finite number", lambda v: True),
+                ("target", "a finite number > 0", lambda v: v > 0))
+# Options naming a file a command writes.
+_OUTPUTS = ("json", "figure")
 
 
 def _cmd_learners(args: argparse.Namespace) -> int:
@@ -96,15 +105,14 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 
 def _cmd_retest(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from kinlearn.cli_util import parse_overrides
     from kinlearn.experiment.results import write_json
     from kinlearn.experiment.retest import retest
 
+    _check_outputs(args)
     report = retest(args.results, args.test_seed or None, runs=args.run,
                     overrides=parse_overrides(args.set),
-                    learner_params=parse_overrides(args.learner_set),
+                    learner_params=parse_overrides(args.learner_set, "--learner-set"),
                     progress=not args.no_progress, per_task=args.per_task)
     print(f"{'test_seed':>10} {'gr':>7} {'pe':>7} {'ae_deg':>7} {'steps':>7} {'jac_err':>8} "
           f"{'dir_err':>8} {'pe_cart':>7} {'ae_cart':>7}   (medians over the runs)")
@@ -139,11 +147,10 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from kinlearn.experiment.compare import compare, plot_compare, table
     from kinlearn.experiment.results import write_json
 
+    _check_outputs(args)
     report = compare(args.results, args.label or None)
     print(table(report))
     if args.json:
@@ -162,9 +169,26 @@ def _cmd_bench(args: argparse.Namespace) -> int:
             if isinstance(value, int) and not isinstance(value, bool) and value < minimum:
                 raise KinlearnError(f"kinlearn bench {args.bench}: --{name.replace('_', '-')} "
                                     f"must be {what}, got {value}")
+    for name, what, within in _BENCH_REALS:
+        value = getattr(args, name, None)
+        if isinstance(value, float) and not (math.isfinite(value) and within(value)):
+            raise ConfigError(f"kinlearn bench {args.bench}: --{name} must be {what}, got {value}",
+                              source="<command line>", field=f"--{name}", value=value,
+                              expected=what)
+    _check_outputs(args)
     result = args.bench_module.run(args)
     write_json(result, args.json)
     return 0
+
+
+def _check_outputs(args: argparse.Namespace) -> None:
+    """Refuse an output option (--json, --figure) that names a folder, before any work."""
+    for name in _OUTPUTS:
+        value = getattr(args, name, None)
+        if value and Path(value).is_dir():
+            raise ConfigError(f"--{name} {value}: is a folder; expected the path of a file to "
+                              "write", source="<command line>", field=f"--{name}", value=value,
+                              expected="a file path")
 
 
 def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> None:
@@ -299,7 +323,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:   # the reader of our output went away (`kinlearn ... | head`)
         return 0
     except OSError as exc:   # a file or folder the command could not read or write
-        where = f": {exc.filename}" if exc.filename else ""
+        # a failed rename names the target second: the user's path, not the temporary file
+        name = exc.filename2 or exc.filename
+        where = f": {name}" if name else ""
         print(f"kinlearn: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -38,8 +38,9 @@ from kinlearn.control import (
     make_controller,
     reach,
 )
+from kinlearn.errors import ConfigError, UnknownNameError
 from kinlearn.kinematics import TaskKinematics
-from kinlearn.robots import load_robot
+from kinlearn.robots import catalog_names, load_robot
 from kinlearn.tasks import test_set
 
 TARGETS = {"svd": 20_000.0, f"qp:{DEFAULT_SOLVER}": 10_000.0}
@@ -51,8 +52,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--robots", default="arm7,icub-left-arm-neck",
                         help="comma-separated catalog robots")
     parser.add_argument("--controllers", default="",
-                        help="comma-separated: svd, qp:<solver>; default svd and qp with every "
-                             "installed solver")
+                        help=f"comma-separated: svd, qp:<solver> (qp alone: qp:{DEFAULT_SOLVER})"
+                             "; default svd and qp with every installed solver")
     parser.add_argument("--solves", type=int, default=20_000,
                         help="solves per repeat (fewer for slow solvers: about 1 s per repeat)")
     parser.add_argument("--repeats", type=int, default=5)
@@ -100,6 +101,59 @@ def _problem_sets(robot_name: str, n_solves: int, n_tasks: int, seed: int
         speed = 10.0 ** rng.uniform(-1.5, 0.5)          # 0.03 .. 3 m/s, log-uniform
         near.append((tk.jacobian(q), d / np.linalg.norm(d) * speed, q))
     return tk, tasks, {"trajectory": traj, "near_limit": near}
+
+
+def controllers_of(text: str) -> list[str]:
+    """The controllers of ``--controllers`` (default: svd and qp with every installed solver).
+
+    ``qp`` alone is the QP with the default solver.
+
+    Raises:
+        ConfigError: an item that is neither ``svd`` nor ``qp:<an installed solver>``.
+    """
+    from kinlearn.control.qp_backends import make_backend
+
+    if not text:
+        return ["svd"] + [f"qp:{s}" for s in available_solvers()]
+    specs = list(dict.fromkeys(s.strip() for s in text.split(",") if s.strip()))
+    expected = f"comma-separated svd, qp:<solver> (solvers: {', '.join(available_solvers())})"
+
+    def bad(what: str, value: str) -> ConfigError:
+        return ConfigError(f"--controllers {text!r}: {what}; expected {expected}",
+                           source="<command line>", field="--controllers", value=value,
+                           expected=expected)
+
+    if not specs:
+        raise bad("no controller", text)
+    for spec in specs:
+        if spec in ("svd", "qp"):
+            continue
+        kind, _, solver = spec.partition(":")
+        if kind != "qp" or not solver.strip():
+            raise bad(f"{spec!r} is not a controller", spec)
+        try:
+            make_backend(solver, 1)   # the solver is known and installed
+        except UnknownNameError as exc:
+            raise bad(str(exc), spec) from exc
+    return list(dict.fromkeys(f"qp:{DEFAULT_SOLVER}" if s == "qp" else s for s in specs))
+
+
+def robots_of(text: str) -> list[str]:
+    """The catalog robots of ``--robots``.
+
+    Raises:
+        ConfigError: no robot, or one that is not in the catalog.
+    """
+    robots = list(dict.fromkeys(r.strip() for r in text.split(",") if r.strip()))
+    names = catalog_names()
+    expected = f"comma-separated catalog robots ({', '.join(names)})"
+    unknown = [r for r in robots if r not in names]
+    if unknown or not robots:
+        what = f"{unknown[0]!r} is not a catalog robot" if unknown else "no robot"
+        raise ConfigError(f"--robots {text!r}: {what}; expected {expected}",
+                          source="<command line>", field="--robots",
+                          value=unknown[0] if unknown else text, expected=expected)
+    return robots
 
 
 def _make(spec: str, robot: Any) -> Any:
@@ -181,10 +235,9 @@ def _time_reach(kind: str, tk: TaskKinematics, tasks: list[Any], repeats: int
 @restores_affinity
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Time every controller on every robot; report medians over repeats."""
+    specs = controllers_of(args.controllers)
+    robots = robots_of(args.robots)
     pin_one_core()
-    specs = ([s.strip() for s in args.controllers.split(",") if s.strip()] if args.controllers
-             else ["svd"] + [f"qp:{s}" for s in available_solvers()])
-    robots = [r.strip() for r in args.robots.split(",") if r.strip()]
     results, headline, loop = [], {}, {}
     say = progress(args)
     for name in robots:

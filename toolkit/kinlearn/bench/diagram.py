@@ -24,6 +24,9 @@ from kinlearn.bench.common import (
     restores_affinity,
     summarize,
 )
+from kinlearn.errors import ConfigError
+
+ENGINES = ("direct", "drake")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -39,8 +42,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="ticks of the trivial-systems diagram (Drake's own overhead)")
     parser.add_argument("--full-protocol", action="store_true",
                         help="also time one full linear run (200 k training steps, direct)")
-    parser.add_argument("--engines", default="direct,drake",
-                        help="comma-separated engines to time (direct, drake)")
+    parser.add_argument("--engines", default=",".join(ENGINES),
+                        help=f"comma-separated engines to time ({', '.join(ENGINES)})")
 
 
 class _PassThrough:
@@ -175,6 +178,50 @@ def _time_engine(name: str, engine: str, train_steps: int
     return (time.perf_counter() - t0, time.process_time() - c0, res.control_steps, res.final)
 
 
+def engines_of(text: str) -> list[str]:
+    """The engines of ``--engines`` (comma-separated, each once, in order).
+
+    Raises:
+        ConfigError: no engine, or one that is not one of :data:`ENGINES`.
+    """
+    engines = list(dict.fromkeys(e.strip() for e in text.split(",") if e.strip()))
+    expected = f"comma-separated engines out of {', '.join(ENGINES)}"
+    unknown = [e for e in engines if e not in ENGINES]
+    if unknown or not engines:
+        what = f"{unknown[0]!r} is not an engine" if unknown else "no engine"
+        raise ConfigError(f"--engines {text!r}: {what}; expected {expected}",
+                          source="<command line>", field="--engines",
+                          value=unknown[0] if unknown else text, expected=expected)
+    return engines
+
+
+def icub_scenario(name: str) -> bool:
+    """Whether ``--scenario`` names an iCub scenario (which `kinlearn bench icub` times).
+
+    Raises:
+        ConfigError: no such scenario, one that cannot be read, or an arm scenario (this
+            benchmark times the arm7 analytic and linear scenarios of its own; --scenario is
+            for an iCub one).
+    """
+    from kinlearn.errors import UnknownNameError
+    from kinlearn.scenario import find_scenario, read_yaml
+
+    expected = "an iCub visual-servoing scenario (`kinlearn scenarios` lists them)"
+    try:
+        path = find_scenario(name)
+        experiment = read_yaml(path).get("experiment")
+    except (UnknownNameError, ConfigError) as exc:
+        raise ConfigError(f"--scenario {name!r}: {exc}", source="<command line>",
+                          field="--scenario", value=name, expected=expected) from exc
+    if experiment == "icub-visual-servoing":
+        return True
+    what = "an arm scenario" if experiment is None else f"experiment {experiment!r}"
+    raise ConfigError(f"--scenario {name!r}: {what} ({path}); bench diagram times the arm7 "
+                      "analytic and linear scenarios itself, --scenario takes an iCub "
+                      "visual-servoing scenario (handed to `kinlearn bench icub`)",
+                      source=str(path), field="--scenario", value=name, expected=expected)
+
+
 def _load() -> list[float]:
     try:
         return [round(v, 2) for v in os.getloadavg()]
@@ -185,12 +232,12 @@ def _load() -> list[float]:
 @restores_affinity
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Time the engines on the analytic and linear scenarios and Drake's bare overhead."""
-    if args.scenario and args.scenario.startswith("icub"):
+    if args.scenario is not None and icub_scenario(args.scenario):
         from kinlearn.bench import icub
 
         return icub.run(args)
+    engines = engines_of(args.engines)
     pin_one_core()
-    engines = [e.strip() for e in args.engines.split(",") if e.strip()]
     say = progress(args)
     out: dict[str, Any] = {"benchmark": "diagram", "load_before": _load(), "engines": {}}
     for engine in engines:

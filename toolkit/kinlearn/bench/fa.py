@@ -119,6 +119,60 @@ def variants(base: dict[str, Any], compare: str | None) -> list[tuple[str, dict[
     return out
 
 
+def checkpoints_of(text: str, iterations: int) -> list[int]:
+    """The iterations of ``--reach-by`` (comma-separated; default: the last iteration).
+
+    Raises:
+        ConfigError: an item that is not a positive integer, or no item at all.
+    """
+    if not text:
+        return [iterations]
+    items = [c.strip() for c in text.split(",") if c.strip()]
+    for item in items:
+        try:
+            ok = int(item) >= 1
+        except ValueError:
+            ok = False
+        if not ok:
+            raise ConfigError(f"--reach-by {text!r}: {item!r} is not an iteration; expected "
+                              "comma-separated positive integers", source="<command line>",
+                              field="--reach-by", value=item,
+                              expected="comma-separated positive integers")
+    if not items:
+        raise ConfigError(f"--reach-by {text!r}: no iteration; expected comma-separated "
+                          "positive integers", source="<command line>", field="--reach-by",
+                          value=text, expected="comma-separated positive integers")
+    return [int(c) for c in items]
+
+
+def read_results(paths: str) -> list[tuple[str, dict[str, Any]]]:
+    """(path, result) of every JSON file of ``--from-json`` (comma-separated paths).
+
+    Raises:
+        ConfigError: no path, a file that is not JSON or not a JSON object.
+        OSError: a file that cannot be read.
+    """
+    import json
+    from pathlib import Path
+
+    names = [p.strip() for p in paths.split(",") if p.strip()]
+    if not names:
+        raise ConfigError(f"--from-json {paths!r}: no file; expected A.json[,B.json...]",
+                          source="<command line>", field="--from-json", value=paths,
+                          expected="comma-separated JSON files")
+    out = []
+    for name in names:
+        try:
+            data = json.loads(Path(name).read_text(encoding="utf-8"))
+        except ValueError as exc:   # JSONDecodeError, UnicodeDecodeError
+            raise ConfigError(f"--from-json: {name} is not valid JSON ({exc})", source=name,
+                              field="--from-json", value=name,
+                              expected="a JSON file written by `kinlearn bench fa --json`"
+                              ) from exc
+        out.append((name, data))
+    return out
+
+
 def _noise(rng: np.random.Generator, kind: str, level: float, size: int) -> np.ndarray:
     if level <= 0:
         return np.zeros(size)
@@ -284,19 +338,14 @@ def figure_cross2d(path: str, grid: int, G: np.ndarray, g: np.ndarray, pred: np.
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Run the benchmark described by ``args``; returns a JSON-able dict."""
     if getattr(args, "from_json", None):
-        import json
-        from pathlib import Path
-
-        paths = [p.strip() for p in args.from_json.split(",") if p.strip()]
-        merged = merge_results([json.loads(Path(p).read_text()) for p in paths], paths)
+        files = read_results(args.from_json)
+        merged = merge_results([r for _, r in files], [name for name, _ in files])
         if args.figure:
             figure_curves(args.figure, f"{merged['function']} {merged['dims']}-D", merged,
                           merged["target"], merged["measure"])
             merged["figure"] = args.figure
         return merged
     workers = args.workers
-    if workers == 1:
-        pin_one_core()  # (with workers, each worker pins itself to a core of its own)
     protocol = args.protocol
     if protocol == "auto":
         protocol = "cross2d" if args.function == "cross2d" else "curves"
@@ -309,6 +358,13 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     if iterations < 1 or runs < 1 or args.eval_every < 1:
         raise ConfigError("--iterations, --runs and --eval-every must be >= 1",
                           source="<command line>")
+    checkpoints = checkpoints_of(args.reach_by, iterations)
+    if not is_cross and args.measure == "test" and args.test_points == 0:
+        raise ConfigError("--measure test needs a test set; --test-points is 0 (the training "
+                          "error only)", source="<command line>", field="--test-points",
+                          value=0, expected="a positive integer with --measure test")
+    if workers == 1:
+        pin_one_core()  # (with workers, each worker pins itself to a core of its own)
     fn = get_function(args.function, dims, gamma=args.gamma)
     info = discover().get(args.learner)
     if info.plugin.create_regressor is None:
@@ -359,8 +415,6 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         test_rng = np.random.default_rng([12345, dims])
         X_test = fn.sample(test_rng, args.test_points)
         y_test = fn(X_test)
-        checkpoints = ([int(c) for c in args.reach_by.split(",") if c.strip()]
-                       if args.reach_by else [iterations])
         header = {"target": args.target, "measure": args.measure,
                   "eval_every": args.eval_every, "test_points": args.test_points,
                   "reach_checkpoints": checkpoints}

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import statistics
 from collections.abc import Sequence
 from typing import Any
@@ -58,6 +59,51 @@ def summarize_variant(runs: Sequence[dict[str, Any]], target: float, measure: st
     }
 
 
+_JSON_TYPES = ((bool, "boolean"), (int, "number"), (float, "number"), (str, "string"),
+               (list, "array"), (dict, "object"), (type(None), "null"))
+
+
+def _json_type(value: Any) -> str:
+    return next(name for t, name in _JSON_TYPES if isinstance(value, t))
+
+
+def check_curves_result(name: str, result: Any) -> None:
+    """Check that ``result`` (read from the file ``name``) is a curves result of ``bench fa``.
+
+    Raises:
+        ConfigError: naming the file, the field, its value and what was expected.
+    """
+    def bad(field: str, value: Any, expected: str) -> ConfigError:
+        shown = json.dumps(value, default=repr)   # as the file spells it, shortened
+        shown = shown if len(shown) <= 60 else shown[:57] + "..."
+        return ConfigError(f"--from-json: {name}: {field} = {shown}; expected {expected}",
+                           source=name, field=field, value=value, expected=expected)
+
+    if not isinstance(result, dict):
+        expected = "a JSON object written by `kinlearn bench fa --json` (protocol curves)"
+        raise ConfigError(f"--from-json: {name}: a JSON {_json_type(result)}; expected "
+                          f"{expected}", source=name, field="", value=result, expected=expected)
+    if result.get("protocol") != "curves":
+        raise bad("protocol", result.get("protocol"), "\"curves\" (only results of the curves "
+                  "protocol can be merged)")
+    checkpoints = result.get("reach_checkpoints")
+    if not isinstance(checkpoints, list) or not all(
+            isinstance(c, int) and not isinstance(c, bool) for c in checkpoints):
+        raise bad("reach_checkpoints", checkpoints, "a list of iterations")
+    variants = result.get("variants")
+    if not isinstance(variants, dict) or not variants:
+        raise bad("variants", variants, "a mapping of label to variant")
+    for label, v in variants.items():
+        if not isinstance(v, dict) or not isinstance(v.get("params"), dict):
+            raise bad(f"variants.{label}", v, "a variant with its params")
+        rows = v.get("per_run")
+        if not isinstance(rows, list) or not rows or not all(
+                isinstance(r, dict) and isinstance(r.get("seed"), int)
+                and isinstance(r.get("curve"), list) and r["curve"] for r in rows):
+            raise bad(f"variants.{label}.per_run", rows, "a list of runs, each with its seed "
+                      "and curve")
+
+
 _JOIN_KEYS = ("learner", "function", "dims", "iterations", "eval_every", "test_points",
               "target", "measure", "noise")
 
@@ -71,9 +117,11 @@ def merge_results(results: Sequence[dict[str, Any]], names: Sequence[str]) -> di
     dimension, iterations, evaluation interval, test set, target, noise); a seed that
     occurs twice in one variant is an error, since the joined runs must be independent.
     """
-    if not results or any(r.get("protocol") != "curves" for r in results):
+    if not results:
         raise ConfigError("--from-json merges results of the curves protocol only",
                           field="from_json", expected="JSON written by the curves protocol")
+    for name, r in zip(names, results, strict=True):
+        check_curves_result(name, r)
     first = results[0]
     for name, r in zip(names, results):
         for key in _JOIN_KEYS:
@@ -111,11 +159,17 @@ def merge_results(results: Sequence[dict[str, Any]], names: Sequence[str]) -> di
         label = ",".join(f"{k}={g['params'][k]}" for k in differing if k in g["params"])
         if not label:
             label = g["label"] if len(groups) == 1 else f"{g['sources'][0]}:{g['label']}"
+        try:
+            summary = summarize_variant(rows, first["target"], first["measure"], checkpoints)
+        except (KeyError, TypeError, IndexError, ValueError) as exc:
+            raise ConfigError(f"--from-json: the runs of variant {g['label']!r} in "
+                              f"{', '.join(g['sources'])} are not those of `kinlearn bench fa "
+                              f"--json` ({type(exc).__name__}: {exc})", source=g["sources"][0],
+                              field=f"variants.{g['label']}.per_run",
+                              expected="runs written by `kinlearn bench fa --json`") from exc
         merged["variants"][label] = {
             "params": g["params"], "seeds": [row["seed"] for row in rows],
-            "joined_from": g["sources"],
-            **summarize_variant(rows, first["target"], first["measure"], checkpoints),
-            "per_run": rows}
+            "joined_from": g["sources"], **summary, "per_run": rows}
     merged["runs"] = max(v["runs"] for v in merged["variants"].values())
     merged["seeds"] = sorted({s for v in merged["variants"].values() for s in v["seeds"]})
     merged["complete"] = all(r.get("complete", True) for r in results)

@@ -7,11 +7,12 @@ import html
 import io
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from kinlearn.errors import ConfigError
-from kinlearn.experiment.results import summarized_curves
+from kinlearn.experiment.results import read_summary, summarized_curves
 from kinlearn.learning.persistence import atomic_write_bytes
 
 LABELS = {"gr": "goals reached [%]", "pe": "path efficiency [%]", "ae_deg": "angular error [deg]",
@@ -23,9 +24,11 @@ LABELS = {"gr": "goals reached [%]", "pe": "path efficiency [%]", "ae_deg": "ang
 
 
 def curve_panels(curves: list[dict[str, np.ndarray]]) -> list[str]:
-    """The columns learning_curves.png draws: those every curve has (older folders lack some),
-    and the hand-path pair only where it differs from the task space's own (not in a Cartesian
-    run, where the two are equal)."""
+    """The columns learning_curves.png draws.
+
+    Those every curve has (older folders lack some), and the hand-path pair only where it
+    differs from the task space's own (not in a Cartesian run, where the two are equal).
+    """
     keys = [k for k in ("gr", "pe", "ae_deg", "steps", "jac_err", "dir_err_deg", "n_rfs",
                         "train_gr") if all(k in c for c in curves)]
     keys += [k for k, own in (("pe_cart", "pe"), ("ae_cart_deg", "ae_deg"))
@@ -50,7 +53,7 @@ def make_figures(out: Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    summary = json.loads((out / "summary.json").read_text())
+    summary = read_summary(out)
     name = summary["scenario"]
     figs = out / "figures"
     figs.mkdir(exist_ok=True)
@@ -100,7 +103,7 @@ def make_figures(out: Path) -> list[Path]:
 
 def write_report(out: Path) -> Path:
     """report.html: the summary table and the figures."""
-    summary = json.loads((out / "summary.json").read_text())
+    summary = read_summary(out)
     rows = "".join(
         f"<tr><td>{m}</td>" + "".join(f"<td>{summary[s][m]:.4g}</td>"
                                       for s in ("median", "q25", "q75", "min", "max")) + "</tr>"
@@ -115,6 +118,40 @@ def write_report(out: Path) -> Path:
     return out / "report.html"
 
 
+BOX_METRICS = ("gr", "pe", "ae_deg", "steps")
+"""The metrics of final_boxplots.png, which every run of summary.json must have."""
+
+STATS = ("median", "q25", "q75", "min", "max")
+
+
+def check_report_fields(path: Path, summary: dict[str, Any]) -> None:
+    """Check that summary.json (read by ``read_summary``) has what the report draws.
+
+    Raises:
+        ConfigError: naming ``path``, the missing or malformed field and what was expected.
+    """
+    def bad(message: str, field: str, value: Any, expected: str) -> ConfigError:
+        return ConfigError(f"{path}: {message}", source=str(path), field=field, value=value,
+                           expected=expected)
+
+    if not isinstance(summary.get("scenario"), str):
+        raise bad(f"scenario = {json.dumps(summary.get('scenario'))}; expected the scenario's "
+                  "name",
+                  "scenario", summary.get("scenario"), "a string")
+    for i, run in enumerate(summary["runs"]):
+        missing = [m for m in BOX_METRICS if m not in run["final"]]
+        if missing:
+            raise bad(f"runs[{i}].final has no {missing[0]!r}", f"runs[{i}].final.{missing[0]}",
+                      None, f"the final metrics {', '.join(BOX_METRICS)}")
+    for stat in STATS:
+        if stat not in summary:
+            raise bad(f"no {stat!r} statistics", stat, None, "a mapping of metric to number")
+        missing = sorted(set(summary["median"]) - set(summary[stat]))
+        if missing:
+            raise bad(f"{stat} has no {missing[0]!r} (median has it)", f"{stat}.{missing[0]}",
+                      None, "a number")
+
+
 def report_command(args: argparse.Namespace) -> int:
     """``kinlearn report RESULTS_DIR``."""
     out = Path(args.results)
@@ -122,11 +159,11 @@ def report_command(args: argparse.Namespace) -> int:
         raise ConfigError(f"{out}: not a results folder (no summary.json)", source=str(out),
                           field="results", value=str(out), expected="a `kinlearn run` folder")
     try:
-        make_figures(out)
+        check_report_fields(out / "summary.json", read_summary(out))
+        make_figures(out)   # reads summary.json and the runs' curve.csv, naming a corrupt one
         path = write_report(out)
-    except (ValueError, KeyError, TypeError, IndexError, OSError) as exc:  # JSON, CSV, unicode
-        raise ConfigError(f"{out}: a corrupt results file, summary.json or a runs/*/curve.csv "
-                          f"({type(exc).__name__}: {exc})", source=str(out), field="results",
-                          value=str(out), expected="a `kinlearn run` folder") from exc
+    except ConfigError as exc:
+        raise ConfigError(f"{out}: a corrupt results file: {exc}", source=exc.source,
+                          field=exc.field, value=exc.value, expected=exc.expected) from exc
     print(path)
     return 0

@@ -34,10 +34,40 @@ def write_curve(path: Path, curve: list[dict[str, Any]]) -> None:
 
 
 def read_curve(path: Path) -> dict[str, np.ndarray]:
-    """curve.csv as columns of floats."""
-    with open(path, newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    return {k: np.array([float(r[k]) for r in rows]) for k in (rows[0] if rows else CURVE_FIELDS)}
+    """curve.csv as columns of floats.
+
+    Raises:
+        ConfigError: a file that is not UTF-8 CSV, or a row with a missing, extra or
+            non-numeric value (the message names the file, line, column and value).
+    """
+    from kinlearn.errors import ConfigError
+
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            reader = csv.DictReader(fh)
+            rows = [(reader.line_num, r) for r in reader]
+            header = reader.fieldnames or CURVE_FIELDS   # (an empty file has no header)
+    except (UnicodeDecodeError, csv.Error) as exc:
+        raise ConfigError(f"{path}: unreadable curve ({exc})", source=str(path),
+                          field="curve.csv", expected="a curve.csv written by `kinlearn run`"
+                          ) from exc
+    columns: dict[str, list[float]] = {k: [] for k in header}
+    for line, row in rows:
+        if None in row:   # DictReader keeps the values beyond the header under None
+            raise ConfigError(f"{path}: line {line} has more values than the header's "
+                              f"{len(columns)} columns", source=str(path), field=f"line {line}",
+                              value=row[None], expected=f"{len(columns)} values")
+        for k, text in row.items():
+            if text is None:   # a row shorter than the header
+                raise ConfigError(f"{path}: line {line} has no value for column {k!r}",
+                                  source=str(path), field=k, value=None, expected="a number")
+            try:
+                columns[k].append(float(text))
+            except ValueError:
+                raise ConfigError(f"{path}: line {line}, column {k!r} = {text!r}; expected a "
+                                  "number", source=str(path), field=k, value=text,
+                                  expected="a number") from None
+    return {k: np.array(v) for k, v in columns.items()}
 
 
 def write_json(path: Path, data: Any) -> None:
@@ -93,13 +123,50 @@ def read_summary(folder: Path) -> dict[str, Any]:
                           expected="a folder written by `kinlearn run`")
     try:
         summary = json.loads(path.read_text())
-        summarized_runs(summary)  # checks the form of the run list
-        if not all("seed" in r and isinstance(r.get("final"), dict) for r in summary["runs"]):
+        runs = summary.get("runs") if isinstance(summary, dict) else None
+        if not isinstance(runs, list) or not all(isinstance(r, dict) for r in runs):
+            raise ValueError("not a summary.json: expected a mapping with a list of runs")
+        if not all("seed" in r and isinstance(r.get("final"), dict) for r in runs):
             raise ValueError("a run without its seed or final metrics")
-    except (OSError, ValueError, KeyError) as exc:
+    except (OSError, ValueError) as exc:
         raise ConfigError(f"{path}: unreadable summary ({exc})", source=str(path),
                           field="summary.json") from exc
+    _check_summary_values(path, summary)
     return summary
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _check_summary_values(path: Path, summary: dict[str, Any]) -> None:
+    """Raise ConfigError naming the first field of summary.json of the wrong type.
+
+    The fields checked are those the commands read: each run's seed and index (integers) and
+    final metrics, and the statistics over the runs (numbers; NaN is one).
+    """
+    from kinlearn.errors import ConfigError
+
+    def bad(field: str, value: Any, expected: str) -> ConfigError:
+        shown = json.dumps(value)   # as the file spells it (null, "x", [1])
+        return ConfigError(f"{path}: {field} = {shown}; expected {expected}", source=str(path),
+                           field=field, value=value, expected=expected)
+
+    for i, run in enumerate(summary["runs"]):
+        for key in ("seed", "index"):
+            if key in run and not (isinstance(run[key], int) and not isinstance(run[key], bool)):
+                raise bad(f"runs[{i}].{key}", run[key], "an integer")
+        for m in METRICS:
+            if m in run["final"] and not _is_number(run["final"][m]):
+                raise bad(f"runs[{i}].final.{m}", run["final"][m], "a number")
+    for stat in ("median", "q25", "q75", "min", "max"):
+        if stat not in summary:
+            continue
+        if not isinstance(summary[stat], dict):
+            raise bad(stat, summary[stat], "a mapping of metric to number")
+        for m, value in summary[stat].items():
+            if not _is_number(value):
+                raise bad(f"{stat}.{m}", value, "a number")
 
 
 def summarized_curves(folder: Path, summary: dict[str, Any]) -> list[dict[str, np.ndarray]]:

@@ -26,7 +26,6 @@ from kinlearn.experiment.results import read_summary, summarized_runs
 from kinlearn.metrics import METRICS
 from kinlearn.scenario import load_scenario, read_yaml
 
-
 COLUMNS = (*METRICS, "jac_err", "dir_err_deg", *CART_METRICS)
 """The metrics of each retest row and of the medians."""
 
@@ -122,9 +121,17 @@ def retest(results: str | Path, test_seeds: Sequence[int] | None = None, *,
                                              "learner.params": {}})
     if not test_seeds:
         test_seeds = [own.protocol.test_seed]
-    if runs is None and (folder / "summary.json").is_file():
+    summary = folder / "summary.json"
+    if runs is None and summary.is_file():
         runs = summarized_runs(read_summary(folder))  # None for an older summary
+        if runs == []:
+            raise ConfigError(f"{summary}: no finished runs in {folder} to retest (the summary "
+                              "lists none)", source=str(summary), field="runs", value=[],
+                              expected="a summary.json of one or more finished runs")
     if runs is not None:
+        if not runs:
+            raise ConfigError(f"{folder}: no runs to retest (an empty list of run indices)",
+                              field="runs", value=[], expected="one or more run indices")
         missing = sorted(set(runs) - {i for i, _ in models})
         if missing:
             raise ConfigError(f"{folder}: no saved model for run(s) {missing} (runs with a "
