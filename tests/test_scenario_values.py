@@ -312,7 +312,8 @@ SHIPPED += sorted(str(p) for p in _PLUGINS.glob("*/scenarios/*.yaml"))
                          ids=[str(Path(p).relative_to(scenarios_dir().parent)) for p in SHIPPED])
 def test_shipped_scenarios_pass_the_value_checks(path):
     sc = load_scenario(path)
-    assert math.isfinite(sc.plant.dt) and sc.plant.kind == "kinematic"
+    assert math.isfinite(sc.plant.dt)
+    assert sc.plant.kind == ("physics" if "physics" in Path(path).stem else "kinematic")
     assert np.all(np.isfinite(sc.task_space.viewpoint))
 
 
