@@ -38,3 +38,21 @@ def test_bench_diagram_reports_engines_framework_cost_and_overhead():
     assert set(costs["direct_calls"]) == {"task_jacobian", "machine_observe"}
     assert all(v > 0 for part in costs.values() for v in part.values())
     assert out["steps_per_s"] == out["engines"]["arm7-cartesian-linear/drake"]["steps_per_s"]
+
+
+def test_bench_diagram_times_the_physics_plant_on_both_engines():
+    from kinlearn.bench import diagram
+
+    parser = argparse.ArgumentParser()
+    diagram.add_arguments(parser)
+    args = parser.parse_args(["--plant", "physics", "--train-steps", "100", "--repeats", "1",
+                              "--ticks", "50"])
+    affinity = os.sched_getaffinity(0)
+    try:
+        out = diagram.run(args)
+    finally:
+        os.sched_setaffinity(0, affinity)
+    assert out["plant"] == "physics"
+    d = out["engines"]["arm7-cartesian-analytic/drake"]
+    p = out["engines"]["arm7-cartesian-analytic/direct"]
+    assert d["final"] == p["final"] and d["cpu_us_per_step"] > 0

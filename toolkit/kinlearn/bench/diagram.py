@@ -44,6 +44,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="also time one full linear run (200 k training steps, direct)")
     parser.add_argument("--engines", default=",".join(ENGINES),
                         help=f"comma-separated engines to time ({', '.join(ENGINES)})")
+    parser.add_argument("--plant", choices=("kinematic", "physics"), default="kinematic",
+                        help="the plant of the timed scenarios (physics: the Drake "
+                             "MultibodyPlant, plant.kind: physics); the framework-overhead "
+                             "timings stay kinematic")
 
 
 class _PassThrough:
@@ -165,13 +169,14 @@ def call_costs(name: str, train_steps: int) -> dict[str, dict[str, float]]:
             "direct_calls": {k: 1e6 * v / steps for k, v in loop.items()}}
 
 
-def _time_engine(name: str, engine: str, train_steps: int
+def _time_engine(name: str, engine: str, train_steps: int, plant: str = "kinematic"
                  ) -> tuple[float, float, int, dict[str, Any]]:
     from kinlearn.diagrams import run_drake
     from kinlearn.experiment.engine import run_direct
     from kinlearn.scenario import load_scenario
 
-    sc = load_scenario(name, {"protocol.train_steps": train_steps, "protocol.test_every": 1000})
+    sc = load_scenario(name, {"protocol.train_steps": train_steps, "protocol.test_every": 1000,
+                              "plant.kind": plant})
     run = run_drake if engine == "drake" else run_direct
     t0, c0 = time.perf_counter(), time.process_time()
     res = run(sc, 0)
@@ -239,14 +244,16 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     engines = engines_of(args.engines)
     pin_one_core()
     say = progress(args)
-    out: dict[str, Any] = {"benchmark": "diagram", "load_before": _load(), "engines": {}}
+    plant = getattr(args, "plant", "kinematic")
+    out: dict[str, Any] = {"benchmark": "diagram", "plant": plant, "load_before": _load(),
+                           "engines": {}}
     for engine in engines:
-        _time_engine("arm7-cartesian-linear", engine, 1000)   # warm up (Numba, imports)
+        _time_engine("arm7-cartesian-linear", engine, 1000, plant)   # warm up (Numba, imports)
     for name in ("arm7-cartesian-analytic", "arm7-cartesian-linear"):
         for engine in engines:
             walls, cpus, finals, steps = [], [], None, 0
             for _ in range(args.repeats):
-                wall, cpu, steps, finals = _time_engine(name, engine, args.train_steps)
+                wall, cpu, steps, finals = _time_engine(name, engine, args.train_steps, plant)
                 walls.append(1e6 * wall / steps)
                 cpus.append(1e6 * cpu / steps)
             w, c = summarize(walls), summarize(cpus)
