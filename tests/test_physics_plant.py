@@ -96,3 +96,28 @@ def test_both_engines_run_the_physics_plant_to_the_same_numbers(name):
     assert run_direct(kin, seed=1).curve != a.curve      # the dynamics change the run
     if name.endswith("analytic"):
         assert a.final["gr"] == 100.0
+
+
+def test_a_period_depends_on_the_state_and_the_command_alone(arm7):
+    """Replayed in another order on another core, every period gives the same state bit for bit
+    (the review found Drake's event times drifting against a running clock: 9 or 11 steps)."""
+    from kinlearn.systems.physics import PhysicsCore
+
+    a = PhysicsCore(robot=arm7, settings=PhysicsSettings(), dt=DT, q0=arm7.default)
+    b = PhysicsCore(robot=arm7, settings=PhysicsSettings(), dt=DT, q0=arm7.default)
+    rng = np.random.default_rng(0)
+    x, pairs = a.initial, []
+    for _ in range(60):
+        dq = rng.normal(0, 0.5, 7)
+        pairs.append((x, dq))
+        x = a.advance(x, dq)
+    outs = [a.advance(x0, d) for x0, d in pairs]
+    for (x0, d), out in reversed(list(zip(pairs, outs))):
+        np.testing.assert_array_equal(b.advance(x0, d), out)
+
+
+def test_the_command_drives_the_first_plant_step_of_its_period(arm7):
+    """With one plant step per period the arm still moves in the period it is commanded."""
+    st = PhysicsStepper(robot=arm7, settings=PhysicsSettings(time_step=DT), dt=DT,
+                        q0=arm7.default)
+    assert np.abs(st.step(np.full(7, 1.0)) - arm7.default).max() > 0.01

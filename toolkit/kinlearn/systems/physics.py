@@ -5,13 +5,15 @@ dynamics only, so catalog robots with meshes Drake cannot read load too). Its ro
 welded to the world, every joint outside the chain is welded at the robot's locked posture
 (:func:`kinlearn.urdf_edit.weld_joints`, the posture :class:`kinlearn.kinematics.Kinematics`
 holds them at), and each chain joint gets a PD-controlled actuator (Drake's implicit PD) that
-tracks the posture a :class:`~kinlearn.systems.actuation.CommandIntegrator` integrates from the
-joint-velocity command, with gravity as feedforward. Inertia, gravity, the joint limits and the
-URDF's joint damping act; the measured joint angles lag the command and overshoot it.
+tracks the posture integrated from the joint-velocity command (held over each control period),
+with the command as velocity feedforward and gravity as torque feedforward. Inertia, gravity,
+the joint limits and the URDF's joint damping act; the measured joint angles lag the command
+and overshoot it.
 
 One control period is one call of :meth:`PhysicsCore.advance`: a state vector (the
-MultibodyPlant's positions and velocities, and the integrator's desired posture and velocity)
-and a command in, the state a period later out, by Drake's Simulator on a diagram of its own.
+MultibodyPlant's positions and velocities, and the PD actuators' desired posture and velocity)
+and a command in, the state a period later out, by Drake's Simulator on a diagram of its own;
+every period starts at time 0, so the result depends on the state and the command alone.
 Two ways to drive it, the same numbers bit for bit:
 
 * :class:`PhysicsPlant`, a ``LeafSystem`` with the ports of
@@ -46,7 +48,7 @@ from pydrake.systems.primitives import ConstantVectorSource, MatrixGain
 from kinlearn.errors import ConfigError
 from kinlearn.learning.types import FloatArray
 from kinlearn.robots import Robot
-from kinlearn.systems.actuation import CommandIntegrator, add_gravity_feedforward
+from kinlearn.systems.actuation import add_gravity_feedforward
 from kinlearn.urdf_edit import locked_posture, weld_joints
 
 _URDF_VERSION = 1
@@ -117,14 +119,15 @@ class PhysicsArm:
 
     Attributes:
         plant: the MultibodyPlant.
-        integrator: the command integrator (its ``dq`` and ``reset`` inputs are free).
+        desired_state: the plant's desired-state input [q_d; dq_d] of the PD actuators (free:
+            :class:`PhysicsCore` holds it fixed over a control period).
         q_output: the measured chain joint angles [rad], chain order (an output port).
         robot: the chain.
         q_index: index in the plant's q of each chain joint.
     """
 
     plant: MultibodyPlant
-    integrator: CommandIntegrator
+    desired_state: object
     q_output: object
     robot: Robot
     q_index: np.ndarray
@@ -141,7 +144,7 @@ def _check(settings: PhysicsSettings, dt: float) -> None:
 
 def add_physics_arm(builder: DiagramBuilder, robot: Robot, settings: PhysicsSettings, *,
                     dt: float, q0: FloatArray) -> PhysicsArm:
-    """Add the plant, its PD actuators, the gravity feedforward and the integrator."""
+    """Add the plant, its PD actuators and the gravity feedforward (desired state left free)."""
     _check(settings, dt)
     plant = builder.AddSystem(MultibodyPlant(time_step=settings.time_step))
     plant.set_name("multibody_plant")
@@ -161,10 +164,6 @@ def add_physics_arm(builder: DiagramBuilder, robot: Robot, settings: PhysicsSett
     default = plant.GetDefaultPositions()
     default[q_index] = q0
     plant.SetDefaultPositions(default)
-    integrator = builder.AddSystem(CommandIntegrator(lower=robot.lower, upper=robot.upper,
-                                                     dt=dt, q0=q0))
-    integrator.set_name("command_integrator")
-    builder.Connect(integrator.desired_state_output, plant.get_desired_state_input_port(model))
     if settings.gravity_feedforward:
         add_gravity_feedforward(builder, plant)
     else:
@@ -175,18 +174,20 @@ def add_physics_arm(builder: DiagramBuilder, robot: Robot, settings: PhysicsSett
     chain_q = builder.AddSystem(MatrixGain(select))
     chain_q.set_name("chain_positions")
     builder.Connect(plant.get_state_output_port(), chain_q.get_input_port())
-    return PhysicsArm(plant=plant, integrator=integrator, q_output=chain_q.get_output_port(),
-                      robot=robot, q_index=q_index)
+    return PhysicsArm(plant=plant, desired_state=plant.get_desired_state_input_port(model),
+                      q_output=chain_q.get_output_port(), robot=robot, q_index=q_index)
 
 
 class PhysicsCore:
     """One control period of the physics arm as a function of a state vector.
 
-    The state x = [plant positions; plant velocities; q_d; dq_d] (the MultibodyPlant's
-    state, then the command integrator's). :meth:`advance` loads x into a private diagram
-    (plant, PD actuators, gravity feedforward, integrator), lets Drake's Simulator run one
-    period with the command dq (the integrator takes it at the period's start, the plant steps
-    ``dt / time_step`` times), and returns the new x.
+    The state x = [plant positions; plant velocities; q_d; dq_d]: the MultibodyPlant's state
+    and the PD actuators' desired state. :meth:`advance` integrates the command into the
+    desired state, q_d <- clip(q_d + dq dt, limits) and dq_d <- dq (velocity feedforward),
+    holds it over the period (zero-order hold), and lets Drake's Simulator step the plant
+    ``dt / time_step`` times from x, on a private diagram (plant, PD actuators, gravity
+    feedforward). Every period starts at time 0, so the result depends on (x, dq) alone: the
+    same call gives the same state whatever ran before.
 
     Args:
         robot: the chain.
@@ -199,19 +200,22 @@ class PhysicsCore:
                  q0: FloatArray) -> None:
         b = DiagramBuilder()
         self.arm = add_physics_arm(b, robot, settings, dt=dt, q0=q0)
-        dq_in = b.ExportInput(self.arm.integrator.dq_input, "dq")
+        desired = b.ExportInput(self.arm.desired_state, "desired_state")
         self.diagram = b.Build()
         self.robot, self.dt = robot, float(dt)
+        self.steps = int(round(self.dt / settings.time_step))
         self.sim = Simulator(self.diagram)
         self.context = self.sim.get_mutable_context()
-        self._dq = self.diagram.get_input_port(dq_in)
-        self._dq.FixValue(self.context, np.zeros(robot.n_joints))
-        self.sim.Initialize()
+        self._desired = self.diagram.get_input_port(desired)
+        n = robot.n_joints
+        self._desired.FixValue(self.context, np.zeros(2 * n))
         self._plant_ctx = self.arm.plant.GetMyMutableContextFromRoot(self.context)
-        self._int_ctx = self.arm.integrator.GetMyMutableContextFromRoot(self.context)
         self.n_plant = self.arm.plant.num_multibody_states()
-        self.size = self.n_plant + 2 * robot.n_joints
-        self._ticks = 0
+        self.size = self.n_plant + 2 * n
+        self._lo, self._hi = np.asarray(robot.lower, float), np.asarray(robot.upper, float)
+        # the plant steps at k * time_step for k < steps, all before dt (a margin of half a
+        # step against rounding in Drake's event times)
+        self._end = (self.steps - 0.5) * settings.time_step
         self.initial = self.at_rest(q0)
 
     def at_rest(self, q: FloatArray) -> FloatArray:
@@ -231,14 +235,19 @@ class PhysicsCore:
 
     def advance(self, x: FloatArray, dq: FloatArray) -> FloatArray:
         """The state one control period after x under the command dq [rad/s]."""
-        self.arm.plant.SetPositionsAndVelocities(self._plant_ctx, x[:self.n_plant])
-        self._int_ctx.SetDiscreteState(x[self.n_plant:])
-        self._dq.FixValue(self.context, np.asarray(dq, dtype=float))
-        self._ticks += 1
-        self.sim.AdvanceTo(self._ticks * self.dt)
+        n, m = self.robot.n_joints, self.n_plant
+        dq = np.nan_to_num(np.asarray(dq, dtype=float), nan=0.0, posinf=0.0, neginf=0.0)
+        desired = np.empty(2 * n)
+        desired[:n] = np.clip(x[m:m + n] + dq * self.dt, self._lo, self._hi)
+        desired[n:] = dq
+        self.context.SetTime(0.0)
+        self.arm.plant.SetPositionsAndVelocities(self._plant_ctx, x[:m])
+        self._desired.FixValue(self.context, desired)
+        self.sim.Initialize()
+        self.sim.AdvanceTo(self._end)
         out = np.empty(self.size)
-        out[:self.n_plant] = self.arm.plant.GetPositionsAndVelocities(self._plant_ctx)
-        out[self.n_plant:] = self._int_ctx.get_discrete_state_vector().get_value()
+        out[:m] = self.arm.plant.GetPositionsAndVelocities(self._plant_ctx)
+        out[m:] = desired
         return out
 
 
