@@ -343,6 +343,26 @@ def test_an_unknown_qp_solver_and_a_name_that_is_a_path_are_refused_at_load(tmp_
     msg, exc, path = _error(tmp_path, {"controller.kind": "qp", "controller.solver": "nosuch"})
     assert str(path) in msg and "controller.solver must be an installed QP solver" in msg
     assert "'nosuch'" in msg and "box" in msg and exc.field == "controller.solver"
-    for name in ("a/../../b", "../x", "/abs"):
+    for name in ("a/../../b", "../x", "/abs", "..", "a\\b"):
         msg, exc, path = _error(tmp_path, {"name": name})
-        assert "name must be letters, digits" in msg and exc.field == "name"
+        assert "name must be a folder name" in msg and exc.field == "name"
+    # a file name with a space or a plus still names its scenario (the name defaults to it)
+    for stem in ("arm7 my run", "arm7+v2"):
+        assert load_scenario(str(_write(tmp_path, {}, f"{stem}.yaml"))).name == stem
+
+
+def test_a_catalog_chain_and_its_model_header_must_agree(tmp_path):
+    from kinlearn.scenario import check_model_header
+
+    custom = load_scenario(str(_write(tmp_path, {"robot.name": "panda",
+                                                 "robot.ee_frame": "panda_link7"}, "c.yaml")))
+    default = load_scenario(str(_write(tmp_path, {"robot.name": "panda"}, "d.yaml")))
+    old_header = {"plugin": "linear", "extra": {"robot": "panda", "task_space": "cartesian"}}
+    with pytest.raises(ConfigError, match="ee_frame 'panda_hand_tcp'"):
+        check_model_header(custom, old_header, "m.npz")
+    check_model_header(default, old_header, "m.npz")
+    # a chain joint left out of the chain is held at its catalog default, not at 0
+    from kinlearn.robots import catalog_chain, load_robot
+
+    six = catalog_chain("panda", [f"panda_joint{i}" for i in range(1, 7)])
+    assert six.locked["panda_joint7"] == load_robot("panda").default[6]

@@ -202,8 +202,9 @@ def catalog_chain(name: str, joints: list[str] | tuple[str, ...] | None = None,
                   ee_frame: str | None = None) -> Robot:
     """A catalog robot with another chain of its URDF: other joints, another end effector.
 
-    Root, reference frame and the locked posture of the other joints stay the catalog's; the
-    default posture too when the joints do (else the centre of their ranges).
+    Root, reference frame and the locked posture of the other joints stay the catalog's; a
+    catalog chain joint left out is held at its catalog default; the default posture stays the
+    catalog's when the joints do (else the centre of their ranges).
 
     Raises:
         UnknownNameError: not a catalog robot. ConfigError: a joint or frame the URDF lacks.
@@ -211,8 +212,11 @@ def catalog_chain(name: str, joints: list[str] | tuple[str, ...] | None = None,
     base = load_robot(name)
     if not joints and not ee_frame:
         return base
-    same = not joints or tuple(joints) == base.joints
-    return from_urdf(base.urdf, joints=tuple(joints or base.joints),
-                     ee_frame=ee_frame or base.ee_frame, root=base.root,
-                     ref_frame=base.ref_frame, default=list(base.default) if same else None,
-                     locked=base.locked, name=base.name, summary=base.summary)
+    chain = tuple(joints or base.joints)
+    same = chain == base.joints
+    locked = {**{j: float(v) for j, v in zip(base.joints, base.default) if j not in chain},
+              **base.locked}
+    return from_urdf(base.urdf, joints=chain, ee_frame=ee_frame or base.ee_frame,
+                     root=base.root, ref_frame=base.ref_frame,
+                     default=list(base.default) if same else None, locked=locked,
+                     name=base.name, summary=base.summary)

@@ -10,7 +10,6 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
-import re
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -411,7 +410,6 @@ def scenario_from_dict(data: dict[str, Any], *, source: str = "<dict>") -> Scena
 
 
 _GT0, _GE0 = "> 0", ">= 0"
-_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9._-]*")
 _RANGES: tuple[tuple[str, str, str, str], ...] = (
     # dotted key, bound, unit, note (for the message)
     ("runs", _GT0, "", ""),
@@ -492,8 +490,8 @@ def _check_values(sc: Scenario, source: str) -> None:
     vp = sc.task_space.viewpoint
     if len(vp) != 3 or not all(math.isfinite(v) for v in vp):
         raise _bad(source, "task_space.viewpoint", vp, "3 finite numbers [x, y, z] in m")
-    if sc.name and not _NAME.fullmatch(sc.name):
-        raise _bad(source, "name", sc.name, "letters, digits, '.', '_' and '-' (no path)",
+    if sc.name in (".", "..") or any(c in "/\\" or ord(c) < 32 for c in sc.name):
+        raise _bad(source, "name", sc.name, "a folder name (no '/', '\\', '.' or '..')",
                    "it names the results folder results/<name>")
     pl = sc.plant
     ratio = pl.dt / pl.time_step
@@ -677,6 +675,8 @@ def check_model_header(sc: Scenario, header: dict[str, Any], model: str, source:
             ours = model_robot_fields(sc)
             checks[1:1] = [("joints", "robot.joints", ours.get("joints", list(base.joints))),
                            ("ee_frame", "robot.ee_frame", ours.get("ee_frame", base.ee_frame))]
+            # a catalog header without a chain is the catalog's chain
+            extra = {"joints": list(base.joints), "ee_frame": base.ee_frame, **extra}
     elif "joints" in extra:   # a URDF run's header: the URDF's path and its chain
         ours = model_robot_fields(sc)
         checks[:0] = [("robot", "robot.urdf", ours["robot"]),
