@@ -454,3 +454,19 @@ def test_a_state_with_a_bad_counter_is_refused_before_the_model_changes(tmp_path
         np.savez(path, **data)
         with pytest.raises(ModelFileError, match=str(path)):
             load(path)
+
+
+def test_a_text_file_and_a_missing_state_array_get_plain_messages(tmp_path):
+    text = tmp_path / "notes.npz"
+    text.write_text("hello\n")
+    with pytest.raises(ModelFileError, match="not an .npz archive") as info:
+        load(text)
+    assert "pickle" not in str(info.value)
+    learner = create("linear", SPEC)
+    path = tmp_path / "m.npz"
+    save(learner, path)
+    data = dict(np.load(path))
+    del data["beta"]
+    np.savez(path, **data)
+    with pytest.raises(ModelFileError, match="state of plugin 'linear' lacks the array 'beta'"):
+        load(path)

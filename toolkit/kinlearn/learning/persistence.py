@@ -124,6 +124,14 @@ def _read(path: str | os.PathLike[str]) -> tuple[dict[str, Any], dict[str, np.nd
     if not path.is_file():
         raise ModelFileError(f"{path}: no such model file")
     try:
+        with open(path, "rb") as fh:
+            magic = fh.read(4)
+    except OSError as exc:
+        raise ModelFileError(f"{path}: cannot be read ({exc.strerror})") from exc
+    if magic != b"PK\x03\x04":   # every .npz is a zip archive
+        raise ModelFileError(f"{path}: not a kinlearn model (not an .npz archive: it does not "
+                             f"start like a zip file)")
+    try:
         # the file is opened here so that it is closed even when np.load fails on it
         with open(path, "rb") as fh, np.load(fh, allow_pickle=False) as npz:
             if HEADER_KEY not in npz.files:
@@ -185,6 +193,9 @@ def load(path: str | os.PathLike[str]) -> Learner:
                              f"{learner.state_version}")
     try:
         learner.set_state(arrays)
-    except (KeyError, ValueError, IndexError, TypeError) as exc:
+    except KeyError as exc:   # str(KeyError) is just the quoted key
+        raise ModelFileError(f"{path}: state of plugin {header['plugin']!r} lacks the array "
+                             f"{exc.args[0]!r}") from exc
+    except (ValueError, IndexError, TypeError) as exc:
         raise ModelFileError(f"{path}: state does not fit plugin {header['plugin']!r}: {exc}") from exc
     return learner
