@@ -118,7 +118,8 @@ def test_a_model_saved_without_the_periodic_flags_goes_on_with_the_task_spaces(t
 def test_retest_needs_saved_models(tmp_path):
     out = tmp_path / "ana"
     assert main(["run", "arm7-cartesian-analytic", "--runs", "1", "--out", str(out), *FAST]) == 0
-    with pytest.raises(ConfigError, match="no runs/NNN/model.npz"):
+    with pytest.raises(ConfigError,
+                       match="no runs/NNN/model.npz to retest: its scenario uses the analytic"):
         retest(out, [1])
     with pytest.raises(ConfigError, match="results folder not found"):
         retest(tmp_path / "nothing", [1])

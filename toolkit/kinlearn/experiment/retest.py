@@ -29,13 +29,23 @@ from kinlearn.scenario import load_scenario, read_yaml
 COLUMNS = (*METRICS, "jac_err", "dir_err_deg", *CART_METRICS)
 """The metrics of each retest row and of the medians."""
 
+
 def saved_models(results: Path) -> list[tuple[int, Path]]:
     """(run index, model path) of every run with a saved model, in run order."""
     runs = results / "runs"
     found = sorted((int(p.parent.name), p) for p in runs.glob("[0-9][0-9][0-9]/model.npz"))
     if not found:
-        raise ConfigError(f"{results}: no runs/NNN/model.npz to retest (an analytic scenario "
-                          "saves no model)", source=str(results), field="runs",
+        why = "no run has finished there"
+        try:
+            learner = (read_yaml(results / "scenario.yaml").get("learner") or {}).get("name")
+        except (ConfigError, AttributeError):
+            learner = None
+        if learner == "analytic":
+            why = "its scenario uses the analytic Jacobian, which learns and saves nothing"
+        elif any(runs.glob("[0-9][0-9][0-9]")):
+            why = "the run folders hold no model.npz (removed?)"
+        raise ConfigError(f"{results}: no runs/NNN/model.npz to retest: {why}",
+                          source=str(results), field="runs",
                           expected="a results folder of a learned scenario")
     return found
 
