@@ -225,3 +225,15 @@ def test_icub_scenario_checks_and_the_resolved_learner_params():
 
     fields = {f.name for f in dataclasses.fields(discover().plugins["xcsf"].plugin.params)}
     assert set(params) == fields and len(sc.learner.params) < len(fields)
+
+
+def test_options_an_icub_run_cannot_use_are_named_not_dropped(tmp_path, capsys):
+    from kinlearn.cli import main
+
+    out = tmp_path / "icub"
+    code = main(["run", "icub-visual-servoing-analytic", "--runs", "1", "--workers", "2",
+                 "--engine", "direct", "--no-progress", "--out", str(out),
+                 "--set", "protocol.train_steps=20", "--set", "protocol.test_every=20"])
+    assert code == 0
+    err = capsys.readouterr().err
+    assert "--workers and --engine ignored: the iCub runs go one after another" in err

@@ -391,6 +391,13 @@ def run_command(args: argparse.Namespace) -> int:
 
         if args.backend != "local":
             raise KinlearnError(f"--backend {args.backend}: the iCub scenarios run locally only")
+        ignored = [opt for opt, given in (("--workers", (args.workers or 1) > 1),
+                                          ("--engine", bool(getattr(args, "engine", None))))
+                   if given]
+        if ignored:   # said, not silently dropped
+            print(f"kinlearn: {' and '.join(ignored)} ignored: the iCub runs go one after "
+                  "another, each in its Drake diagram (its physics, cameras and servo loop)",
+                  file=sys.stderr)
 
         overrides = parse_overrides(args.set)
         if args.runs is not None:
