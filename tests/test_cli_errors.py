@@ -296,7 +296,7 @@ def test_bench_fa_from_json_names_the_bad_file(tmp_path, capsys, text, message):
     (["diagram", "--scenario", "nosuch"], "--scenario 'nosuch': unknown scenario 'nosuch'"),
     (["diagram", "--scenario", "arm7-cartesian-linear"],
      "--scenario 'arm7-cartesian-linear': an arm scenario"),
-    (["control", "--robots", ""], "--robots '': no robot; expected comma-separated catalog"),
+    (["control", "--robots", ""], "--robots '': no catalog robot; expected comma-separated catalog"),
     (["control", "--robots", "arm7,arm8"], "--robots 'arm7,arm8': 'arm8' is not a catalog robot"),
     (["control", "--controllers", "svd,qp:"], "--controllers 'svd,qp:': 'qp:' is not a controller"),
     (["control", "--controllers", "qp:nosuch"],

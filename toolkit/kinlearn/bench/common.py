@@ -17,7 +17,6 @@ from typing import Any, TypeVar
 from kinlearn.errors import ConfigError
 from kinlearn.learning.persistence import atomic_write_bytes
 
-
 T = TypeVar("T")
 
 _PINNED: int | None = None  # the core pin_one_core chose in this process
@@ -223,3 +222,23 @@ def pin_one_core(sample_s: float = 0.25) -> int | None:
     global _PINNED
     _PINNED = core
     return core
+
+
+def choices_of(text: str, option: str, allowed: Sequence[str], noun: str) -> list[str]:
+    """The comma-separated items of ``option`` (each once, in order), all out of ``allowed``.
+
+    Raises:
+        ConfigError: no item, or one that is not allowed (``noun`` names what an item is).
+    """
+    from kinlearn.errors import ConfigError
+
+    items = list(dict.fromkeys(e.strip() for e in text.split(",") if e.strip()))
+    expected = f"comma-separated {noun}s out of {', '.join(allowed)}"
+    unknown = [e for e in items if e not in allowed]
+    if unknown or not items:
+        what = f"{unknown[0]!r} is not {'an' if noun[0] in 'aeiou' else 'a'} {noun}" if unknown \
+            else f"no {noun}"
+        raise ConfigError(f"{option} {text!r}: {what}; expected {expected}",
+                          source="<command line>", field=option,
+                          value=unknown[0] if unknown else text, expected=expected)
+    return items

@@ -25,6 +25,7 @@ import numpy as np
 
 from kinlearn.bench.common import (
     add_quiet,
+    choices_of,
     machine_info,
     memory_info,
     pin_one_core,
@@ -144,16 +145,7 @@ def robots_of(text: str) -> list[str]:
     Raises:
         ConfigError: no robot, or one that is not in the catalog.
     """
-    robots = list(dict.fromkeys(r.strip() for r in text.split(",") if r.strip()))
-    names = catalog_names()
-    expected = f"comma-separated catalog robots ({', '.join(names)})"
-    unknown = [r for r in robots if r not in names]
-    if unknown or not robots:
-        what = f"{unknown[0]!r} is not a catalog robot" if unknown else "no robot"
-        raise ConfigError(f"--robots {text!r}: {what}; expected {expected}",
-                          source="<command line>", field="--robots",
-                          value=unknown[0] if unknown else text, expected=expected)
-    return robots
+    return choices_of(text, "--robots", catalog_names(), "catalog robot")
 
 
 def _make(spec: str, robot: Any) -> Any:

@@ -17,6 +17,7 @@ import numpy as np
 
 from kinlearn.bench.common import (
     add_quiet,
+    choices_of,
     machine_info,
     memory_info,
     pin_one_core,
@@ -189,15 +190,7 @@ def engines_of(text: str) -> list[str]:
     Raises:
         ConfigError: no engine, or one that is not one of :data:`ENGINES`.
     """
-    engines = list(dict.fromkeys(e.strip() for e in text.split(",") if e.strip()))
-    expected = f"comma-separated engines out of {', '.join(ENGINES)}"
-    unknown = [e for e in engines if e not in ENGINES]
-    if unknown or not engines:
-        what = f"{unknown[0]!r} is not an engine" if unknown else "no engine"
-        raise ConfigError(f"--engines {text!r}: {what}; expected {expected}",
-                          source="<command line>", field="--engines",
-                          value=unknown[0] if unknown else text, expected=expected)
-    return engines
+    return choices_of(text, "--engines", ENGINES, "engine")
 
 
 def icub_scenario(name: str) -> bool:
