@@ -638,11 +638,18 @@ def model_robot_fields(sc: Scenario) -> dict[str, Any]:
         return {"robot": str(Path(sc.robot.urdf).resolve()),
                 "joints": list(sc.robot.joints or []), "ee_frame": sc.robot.ee_frame}
     if sc.robot.joints or sc.robot.ee_frame:   # a catalog robot with a chain of its own
-        from kinlearn.robots import catalog_chain
-
-        r = catalog_chain(sc.robot.name, sc.robot.joints, sc.robot.ee_frame)
-        return {"robot": sc.robot.name, "joints": list(r.joints), "ee_frame": r.ee_frame}
+        return {"robot": sc.robot.name,
+                **_catalog_chain_fields(sc.robot.name, sc.robot.joints, sc.robot.ee_frame)}
     return {"robot": sc.robot.name}
+
+
+def _catalog_chain_fields(name: str, joints: list[str] | None = None,
+                          ee_frame: str | None = None) -> dict[str, Any]:
+    """A catalog robot's chain as a header records it: the catalog's where none is given."""
+    from kinlearn.robots import load_robot
+
+    base = load_robot(name)
+    return {"joints": list(joints or base.joints), "ee_frame": ee_frame or base.ee_frame}
 
 
 def check_model_header(sc: Scenario, header: dict[str, Any], model: str, source: str = "") -> None:
@@ -669,14 +676,12 @@ def check_model_header(sc: Scenario, header: dict[str, Any], model: str, source:
     if not sc.robot.urdf:
         checks.insert(0, ("robot", "robot.name", sc.robot.name))
         if "joints" in extra or sc.robot.joints or sc.robot.ee_frame:   # a chain of its own
-            from kinlearn.robots import load_robot
-
-            base = load_robot(sc.robot.name)
-            ours = model_robot_fields(sc)
-            checks[1:1] = [("joints", "robot.joints", ours.get("joints", list(base.joints))),
-                           ("ee_frame", "robot.ee_frame", ours.get("ee_frame", base.ee_frame))]
+            ours = _catalog_chain_fields(sc.robot.name, sc.robot.joints, sc.robot.ee_frame)
+            checks[1:1] = [("joints", "robot.joints", ours["joints"]),
+                           ("ee_frame", "robot.ee_frame", ours["ee_frame"])]
             # a catalog header without a chain is the catalog's chain
-            extra = {"joints": list(base.joints), "ee_frame": base.ee_frame, **extra}
+            if "joints" not in extra:
+                extra = {**extra, **_catalog_chain_fields(sc.robot.name)}
     elif "joints" in extra:   # a URDF run's header: the URDF's path and its chain
         ours = model_robot_fields(sc)
         checks[:0] = [("robot", "robot.urdf", ours["robot"]),

@@ -15,14 +15,13 @@ from typing import Any
 import numpy as np
 
 from kinlearn.errors import ConfigError
-from kinlearn.experiment.results import METRICS, read_summary, summarized_curves
+from kinlearn.experiment.results import METRICS, STATS, read_summary, summarized_curves
 
 #: metrics where a lower value is better (for the paired counts)
 LOWER_IS_BETTER = ("ae_deg", "steps", "jac_err", "dir_err_deg", "ae_cart_deg")
 CURVE_METRICS = ("gr", "pe", "ae_deg", "steps", "n_rfs", "jac_err")
 
 
-STATS = ("median", "q25", "q75", "min", "max")
 
 
 def _summary(folder: Path) -> dict[str, Any]:

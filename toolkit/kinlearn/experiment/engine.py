@@ -64,9 +64,6 @@ def run_direct(sc: Scenario, seed: int,
                               checking_samples(source, on_phase, robot.n_joints, tk.dim,
                                                sc.controller.kind),
                               periodic=tk.task_map.periodic)
-    steppers = {c: c.reach_stepper(profile, dt, lower, upper)   # SVD: one compiled call
-                for c in {id(ctrl): ctrl, id(test_ctrl): test_ctrl}.values()
-                if hasattr(c, "reach_stepper")}
     cmd = machine.start()
     q = cmd.reset.copy()
     physics = None
@@ -74,6 +71,10 @@ def run_direct(sc: Scenario, seed: int,
         from kinlearn.systems.physics import PhysicsStepper
 
         physics = PhysicsStepper(robot=robot, settings=sc.plant.physics_settings(), dt=dt, q0=q)
+    steppers = {} if physics is not None else {   # SVD, kinematic plant: one compiled call
+        c: c.reach_stepper(profile, dt, lower, upper)
+        for c in {id(ctrl): ctrl, id(test_ctrl): test_ctrl}.values()
+        if hasattr(c, "reach_stepper")}
     steps = 0
     learn = False
     while True:
@@ -91,14 +92,11 @@ def run_direct(sc: Scenario, seed: int,
             continue
         c = ctrl if learn else test_ctrl
         stepper = steppers.get(c)
-        if physics is not None:
-            dx = desired_velocity(x, cmd.target, cmd.t, profile, dt=dt)
-            q = physics.step(c.step(J, dx, q, dt))
-        elif stepper is not None:
+        if stepper is not None:
             q = stepper(J, x, cmd.target, cmd.t, q)
         else:
-            dx = desired_velocity(x, cmd.target, cmd.t, profile, dt=dt)
-            q = _clip(q + c.step(J, dx, q, dt) * dt, lower, upper)
+            dq = c.step(J, desired_velocity(x, cmd.target, cmd.t, profile, dt=dt), q, dt)
+            q = _clip(q + dq * dt, lower, upper) if physics is None else physics.step(dq)
         steps += 1
     final = dict(machine.curve[-1])
     return RunResult(seed=seed, curve=machine.curve, final=final, parts=parts,

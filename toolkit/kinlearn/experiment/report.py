@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from kinlearn.errors import ConfigError
-from kinlearn.experiment.results import read_summary, summarized_curves
+from kinlearn.experiment.results import STATS, read_summary, summarized_curves
 from kinlearn.learning.persistence import atomic_write_bytes
 
 LABELS = {"gr": "goals reached [%]", "pe": "path efficiency [%]", "ae_deg": "angular error [deg]",
@@ -21,6 +21,10 @@ LABELS = {"gr": "goals reached [%]", "pe": "path efficiency [%]", "ae_deg": "ang
           "train_gr": "online GR (training) [%]",
           "pe_cart": "path efficiency, hand's path [%]",
           "ae_cart_deg": "angular error, hand's path [deg]"}
+
+
+BOX_METRICS = ("gr", "pe", "ae_deg", "steps")
+"""The metrics of final_boxplots.png, which every run of summary.json must have."""
 
 
 def curve_panels(curves: list[dict[str, np.ndarray]]) -> list[str]:
@@ -60,7 +64,7 @@ def make_figures(out: Path) -> list[Path]:
     written = []
     runs = summary["runs"]
     fig, axes = plt.subplots(1, 4, figsize=(11, 3.4))
-    for ax, m in zip(axes, ("gr", "pe", "ae_deg", "steps")):
+    for ax, m in zip(axes, BOX_METRICS):
         vals = [r["final"][m] for r in runs]
         ax.boxplot(vals, whis=(0, 100))
         ax.set_title(LABELS[m], fontsize=9)
@@ -106,7 +110,7 @@ def write_report(out: Path) -> Path:
     summary = read_summary(out)
     rows = "".join(
         f"<tr><td>{m}</td>" + "".join(f"<td>{summary[s][m]:.4g}</td>"
-                                      for s in ("median", "q25", "q75", "min", "max")) + "</tr>"
+                                      for s in STATS) + "</tr>"
         for m in summary["median"])
     imgs = "".join(f'<p><img src="figures/{p.name}"></p>'
                    for p in sorted((out / "figures").glob("*.png")))
@@ -116,12 +120,6 @@ def write_report(out: Path) -> Path:
             f"</tr>{rows}</table><p>{len(summary['runs'])} runs</p>{imgs}</body></html>")
     atomic_write_bytes(out / "report.html", page.encode())
     return out / "report.html"
-
-
-BOX_METRICS = ("gr", "pe", "ae_deg", "steps")
-"""The metrics of final_boxplots.png, which every run of summary.json must have."""
-
-STATS = ("median", "q25", "q75", "min", "max")
 
 
 def check_report_fields(path: Path, summary: dict[str, Any]) -> None:

@@ -10,8 +10,12 @@ from typing import Any
 
 import numpy as np
 
+from kinlearn.errors import ConfigError
 from kinlearn.experiment.protocol import CURVE_FIELDS
 from kinlearn.learning.persistence import atomic_write_bytes
+
+STATS = ("median", "q25", "q75", "min", "max")
+"""The statistics over the runs that summary.json holds, each ``{metric: value}``."""
 
 METRICS = ("gr", "pe", "ae_deg", "steps", "n_rfs", "jac_err", "dir_err_deg", "pe_cart",
            "ae_cart_deg")
@@ -40,8 +44,6 @@ def read_curve(path: Path) -> dict[str, np.ndarray]:
         ConfigError: a file that is not UTF-8 CSV, or a row with a missing, extra or
             non-numeric value (the message names the file, line, column and value).
     """
-    from kinlearn.errors import ConfigError
-
     try:
         with open(path, newline="", encoding="utf-8") as fh:
             reader = csv.DictReader(fh)
@@ -114,8 +116,6 @@ def read_summary(folder: Path) -> dict[str, Any]:
         ConfigError: no summary.json, or one that is unreadable or not of summary.json's form
             (a mapping whose ``runs`` are mappings with a seed and final metrics).
     """
-    from kinlearn.errors import ConfigError
-
     path = folder / "summary.json"
     if not path.is_file():
         raise ConfigError(f"{folder}: not a results folder (no summary.json)", source=str(folder),
@@ -145,8 +145,6 @@ def _check_summary_values(path: Path, summary: dict[str, Any]) -> None:
     The fields checked are those the commands read: each run's seed and index (integers) and
     final metrics, and the statistics over the runs (numbers; NaN is one).
     """
-    from kinlearn.errors import ConfigError
-
     def bad(field: str, value: Any, expected: str) -> ConfigError:
         shown = json.dumps(value)   # as the file spells it (null, "x", [1])
         return ConfigError(f"{path}: {field} = {shown}; expected {expected}", source=str(path),
@@ -159,7 +157,7 @@ def _check_summary_values(path: Path, summary: dict[str, Any]) -> None:
         for m in METRICS:
             if m in run["final"] and not _is_number(run["final"][m]):
                 raise bad(f"runs[{i}].final.{m}", run["final"][m], "a number")
-    for stat in ("median", "q25", "q75", "min", "max"):
+    for stat in STATS:
         if stat not in summary:
             continue
         if not isinstance(summary[stat], dict):

@@ -10,6 +10,8 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from kinlearn.errors import SampleError
+
 FloatArray = NDArray[np.float64]
 
 
@@ -45,8 +47,11 @@ def _bounded(v: FloatArray) -> bool:  # pragma: no cover - compiled
 @numba.njit(cache=True)
 def _sample_fault(q: FloatArray, dq: FloatArray, x: FloatArray, dx: FloatArray,
                   lower: FloatArray, upper: FloatArray) -> int:  # pragma: no cover - compiled
-    """0: fine; 1: a non-finite entry; 2: an entry above MAX_MAGNITUDE; 3 + i: q[i] further
-    than one joint range outside the joint box (lower - range, upper + range)."""
+    """What is wrong with a sample, as a code.
+
+    0: fine; 1: a non-finite entry; 2: an entry above MAX_MAGNITUDE; 3 + i: q[i] further than
+    one joint range outside the joint box (lower - range, upper + range).
+    """
     if not _all_finite(q, dq, x, dx):
         return 1
     if not (_bounded(q) and _bounded(dq) and _bounded(x) and _bounded(dx)):
@@ -69,8 +74,6 @@ def check_sample(sample: Sample, spec: LearnerSpec, owner: str = "learner") -> N
     Raises:
         kinlearn.errors.SampleError: naming ``owner``, what is wrong and the sample.
     """
-    from kinlearn.errors import SampleError
-
     code = _sample_fault(sample.q, sample.dq, sample.x, sample.dx, spec.lower_array,
                          spec.upper_array)
     if code == 0:

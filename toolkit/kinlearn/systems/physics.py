@@ -43,7 +43,7 @@ from pydrake.systems.framework import (
     EventStatus,
     LeafSystem,
 )
-from pydrake.systems.primitives import ConstantVectorSource, MatrixGain
+from pydrake.systems.primitives import ConstantVectorSource
 
 from kinlearn.errors import ConfigError
 from kinlearn.learning.types import FloatArray
@@ -121,14 +121,12 @@ class PhysicsArm:
         plant: the MultibodyPlant.
         desired_state: the plant's desired-state input [q_d; dq_d] of the PD actuators (free:
             :class:`PhysicsCore` holds it fixed over a control period).
-        q_output: the measured chain joint angles [rad], chain order (an output port).
         robot: the chain.
         q_index: index in the plant's q of each chain joint.
     """
 
     plant: MultibodyPlant
     desired_state: object
-    q_output: object
     robot: Robot
     q_index: np.ndarray
 
@@ -143,7 +141,7 @@ def _check(settings: PhysicsSettings, dt: float) -> None:
 
 
 def add_physics_arm(builder: DiagramBuilder, robot: Robot, settings: PhysicsSettings, *,
-                    dt: float, q0: FloatArray) -> PhysicsArm:
+                    dt: float) -> PhysicsArm:
     """Add the plant, its PD actuators and the gravity feedforward (desired state left free)."""
     _check(settings, dt)
     plant = builder.AddSystem(MultibodyPlant(time_step=settings.time_step))
@@ -160,22 +158,13 @@ def add_physics_arm(builder: DiagramBuilder, robot: Robot, settings: PhysicsSett
         act.set_controller_gains(gains)
     plant.Finalize()
     q_index = np.array([plant.GetJointByName(n, model).position_start() for n in robot.joints])
-    q0 = robot.clip(np.asarray(q0, dtype=float))
-    default = plant.GetDefaultPositions()
-    default[q_index] = q0
-    plant.SetDefaultPositions(default)
     if settings.gravity_feedforward:
         add_gravity_feedforward(builder, plant)
     else:
         zero = builder.AddSystem(ConstantVectorSource(np.zeros(plant.num_actuators())))
         builder.Connect(zero.get_output_port(), plant.get_actuation_input_port())
-    select = np.zeros((robot.n_joints, plant.num_multibody_states()))
-    select[np.arange(robot.n_joints), q_index] = 1.0
-    chain_q = builder.AddSystem(MatrixGain(select))
-    chain_q.set_name("chain_positions")
-    builder.Connect(plant.get_state_output_port(), chain_q.get_input_port())
     return PhysicsArm(plant=plant, desired_state=plant.get_desired_state_input_port(model),
-                      q_output=chain_q.get_output_port(), robot=robot, q_index=q_index)
+                      robot=robot, q_index=q_index)
 
 
 class PhysicsCore:
@@ -199,7 +188,7 @@ class PhysicsCore:
     def __init__(self, *, robot: Robot, settings: PhysicsSettings, dt: float,
                  q0: FloatArray) -> None:
         b = DiagramBuilder()
-        self.arm = add_physics_arm(b, robot, settings, dt=dt, q0=q0)
+        self.arm = add_physics_arm(b, robot, settings, dt=dt)
         desired = b.ExportInput(self.arm.desired_state, "desired_state")
         self.diagram = b.Build()
         self.robot, self.dt = robot, float(dt)
