@@ -113,7 +113,7 @@ def test_any_learner_plugin_by_name(tmp_path):
 def test_session_stereo_renders_once_per_tick_and_resets():
     from kinlearn.icub.session import ServoSession
 
-    sc = load_icub_scenario("icub-visual-servoing-analytic", {"perception.mode": "stereo"})
+    sc = load_icub_scenario("icub-visual-servoing-analytic", {"task_space.perception": "stereo"})
     s = ServoSession(sc, 0)
     res = s.reach(np.array(sc.asterisk.center) + [0.0, 0.05, 0.0], learn=False, budget=3)
     assert res.steps == 3 and not res.lost
@@ -217,8 +217,8 @@ def test_icub_scenario_checks_and_the_resolved_learner_params():
 
     with pytest.raises(ConfigError, match="'analytic'.*takes no parameters"):
         load_icub_scenario("icub-visual-servoing-analytic", {"learner.params": {"foo": 1}})
-    with pytest.raises(ConfigError, match="scene.kp = 'abc' has the wrong type; expected a number"):
-        load_icub_scenario("icub-visual-servoing-analytic", {"scene.kp": "abc"})
+    with pytest.raises(ConfigError, match="plant.kp = 'abc' has the wrong type; expected a number"):
+        load_icub_scenario("icub-visual-servoing-analytic", {"plant.kp": "abc"})
     sc = load_icub_scenario("icub-visual-servoing-xcsf")
     params = scenario_dict(sc)["learner"]["params"]
     import dataclasses

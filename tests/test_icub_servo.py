@@ -122,29 +122,29 @@ def test_asterisk_targets_alternate_ends_and_centre():
 
 def test_scenario_schema(tmp_path):
     sc = load_icub_scenario("icub-visual-servoing-analytic")
-    assert sc.learner.name == "analytic" and sc.perception.mode == "ideal"
+    assert sc.learner.name == "analytic" and sc.task_space.perception == "ideal"
     sc = load_icub_scenario("icub-visual-servoing-xcsf",
                             {"protocol.train_steps": 100, "learner.name": "rbfn",
                              "learner.params": {}})
     assert sc.protocol.train_steps == 100 and sc.learner.name == "rbfn"
     with pytest.raises(ConfigError, match="protocol.train_stepz"):
         load_icub_scenario("icub-visual-servoing-analytic", {"protocol.train_stepz": 1})
-    with pytest.raises(ConfigError, match="perception.mode"):
-        load_icub_scenario("icub-visual-servoing-analytic", {"perception.mode": "sonar"})
+    with pytest.raises(ConfigError, match="task_space.perception"):
+        load_icub_scenario("icub-visual-servoing-analytic", {"task_space.perception": "sonar"})
     with pytest.raises(ConfigError, match="protocol.step_limit"):
         load_icub_scenario("icub-visual-servoing-analytic", {"protocol.step_limit": 1.5})
-    with pytest.raises(ConfigError, match="servo.v_max"):
-        load_icub_scenario({"servo": {"v_max": 0.0}})
+    with pytest.raises(ConfigError, match="controller.v_max"):
+        load_icub_scenario({"controller": {"v_max": 0.0}})
     bad = tmp_path / "bad.yaml"
-    bad.write_text("experiment: icub-visual-servoing\nscene: {kp: fast}\n")
-    with pytest.raises(ConfigError, match="scene.kp"):
+    bad.write_text("experiment: icub-visual-servoing\nplant: {kp: fast}\n")
+    with pytest.raises(ConfigError, match="plant.kp"):
         load_icub_scenario(bad)
 
 
 def test_scenario_values_are_checked_at_load():
     """Ranges, the asterisk centre and the learner fail at load, naming the field."""
     base = "icub-visual-servoing-analytic"
-    for key, value in (("perception.quantum", -1.0), ("protocol.explore", -0.1),
+    for key, value in (("task_space.quantum", -1.0), ("protocol.explore", -0.1),
                        ("protocol.home_tolerance", -0.01), ("protocol.view_margin", -5.0),
                        ("protocol.min_distance", float("nan")), ("seed", -1)):
         with pytest.raises(ConfigError, match=f"{key} must be >= 0"):

@@ -36,7 +36,7 @@ MODES = ("ideal", "stereo", "pointcloud")
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the iCub benchmark."""
     parser.add_argument("--scenario", default="icub-visual-servoing-analytic",
-                        help="an icub-visual-servoing scenario (its learner, scene, servo)")
+                        help="an icub-visual-servoing scenario (its learner, plant, controller)")
     parser.add_argument("--modes", default=",".join(MODES),
                         help="perception modes to time, comma separated")
     parser.add_argument("--ticks", type=int, default=200, help="control steps per timing, ideal")
@@ -92,7 +92,7 @@ def time_diagram(sc: Any, mode: str, ticks: int) -> float:
     def law(rig, robot):  # noqa: ANN001, ANN202
         o, R = view_frame(rig)
         return ServoLaw(view_origin=o, view_rotation=R, lower=robot.lower, upper=robot.upper,
-                        config=sc.servo)
+                        config=sc.controller)
 
     def source(robot):  # noqa: ANN001, ANN202
         if sc.learner.name == "analytic":
@@ -104,11 +104,11 @@ def time_diagram(sc: Any, mode: str, ticks: int) -> float:
 
         return LearnedJacobian(learner=create(sc.learner.name, robot.spec(3, 0),
                                               **sc.learner.params),
-                               lower=robot.lower, upper=robot.upper, dt=sc.scene.control_dt)
+                               lower=robot.lower, upper=robot.upper, dt=sc.plant.dt)
 
     loop = build_servo_loop(perception=mode, jacobian_factory=source, law_factory=law,
-                            q_home=q_home, scene_config=sc.scene,
-                            quantum=sc.perception.quantum)
+                            q_home=q_home, scene_config=sc.plant,
+                            quantum=sc.task_space.quantum)
     d = loop.diagram
     ctx = d.CreateDefaultContext()
     loop.scene.set_posture(ctx, q_home)
@@ -118,7 +118,7 @@ def time_diagram(sc: Any, mode: str, ticks: int) -> float:
     if d.HasInputPort("learn"):
         d.GetInputPort("learn").FixValue(ctx, [1.0])
     sim = Simulator(d, ctx)
-    dt = sc.scene.control_dt
+    dt = sc.plant.dt
     sim.AdvanceTo(2 * dt)  # warm-up
     t0 = time.perf_counter()
     sim.AdvanceTo((2 + ticks) * dt)
@@ -158,12 +158,12 @@ def time_physics(sc: Any, ticks: int) -> float:
     from kinlearn.icub.scene import build_scene
     from kinlearn.icub.views import SERVO_DEFAULT
 
-    d, pieces = build_scene(replace(sc.scene, cameras=False))
+    d, pieces = build_scene(replace(sc.plant, cameras=False))
     ctx = d.CreateDefaultContext()
     pieces.set_posture(ctx, np.array(SERVO_DEFAULT))
     d.get_input_port(0).FixValue(ctx, np.full(6, 0.02))
     sim = Simulator(d, ctx)
-    dt = sc.scene.control_dt
+    dt = sc.plant.dt
     sim.AdvanceTo(dt)
     t0 = time.perf_counter()
     sim.AdvanceTo((1 + ticks) * dt)
@@ -190,7 +190,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     out: dict[str, Any] = {"benchmark": "icub", "scenario": base.name,
                            "learner": base.learner.name, "modes": {}}
     for mode in modes:
-        sc = load_icub_scenario(name, {"perception.mode": mode})
+        sc = load_icub_scenario(name, {"task_space.perception": mode})
         n = ticks if mode == "ideal" else rticks
         sess, diag = [], []
         for _ in range(repeats):

@@ -1,9 +1,13 @@
 """The scenario schema of the iCub visual-servoing experiment (``experiment: icub-visual-servoing``).
 
-The dataclasses below *are* the schema: every YAML key must be one of their fields (an unknown
-or ill-typed key is an error naming the file, the dotted key and the valid keys). Overrides use
-dotted keys: ``protocol.train_steps=5000``, ``learner.name=rbfn``,
-``learner.params.eps0=0.02``, ``perception.mode=stereo``.
+The sections are those of every scenario (DESIGN.md): ``robot``, ``task_space``, ``learner``,
+``controller``, ``plant``, ``protocol``, ``runs``, ``seed``, plus this experiment's
+``asterisk``. The dataclasses below *are* the schema: every YAML key must be one of their fields
+(an unknown or ill-typed key is an error naming the file, the dotted key and the valid keys; a
+key of the older schema, ``servo``, ``scene``, ``perception``, names its new key:
+:mod:`kinlearn.icub.renamed`). Overrides use dotted keys: ``protocol.train_steps=5000``,
+``learner.name=rbfn``, ``learner.params.eps0=0.02``, ``task_space.perception=stereo``,
+``plant.kd=2``.
 """
 
 from __future__ import annotations
@@ -19,29 +23,41 @@ from typing import Any
 import numpy as np
 
 from kinlearn.errors import ConfigError
+from kinlearn.icub import renamed
+from kinlearn.icub.description import ARM_JOINTS, BALL_FRAME, CATALOG_ROBOT, NECK_JOINTS
 from kinlearn.icub.servo import ServoConfig
 
 EXPERIMENT = "icub-visual-servoing"
 """Value of the top-level ``experiment`` key that selects this experiment."""
 
 
+def _fixed(key: str, value: Any, fixed: Any, why: str) -> ConfigError:
+    """``key`` must be ``fixed`` in this experiment (a section's own check)."""
+    return ConfigError(f"{key} = {value!r}: {why}; expected {fixed!r}", field=key, value=value,
+                       expected=repr(fixed))
+
+
 @dataclass(frozen=True)
 class SceneConfig:
-    """Physics and actuation of the scene.
+    """Physics and actuation of the scene: the scenario's ``plant`` section.
 
     Attributes:
-        time_step: discrete plant step [s].
-        control_dt: period of the velocity command [s] (thesis ch. 8: 0.05).
+        kind: ``physics``, the only plant here (a Drake MultibodyPlant with the head cameras).
+        dt: period of the velocity command [s] (thesis ch. 8: 0.05).
+        time_step: discrete plant step [s]; ``dt`` is a whole number of them.
         kp: PD stiffness of every chain joint [N m/rad].
         kd: PD damping of every chain joint [N m s/rad].
         effort_limit: actuator torque bound [N m].
         gravity_feedforward: add -tau_g(q) to the actuation.
-        cameras: add the two head cameras (RenderEngineVtk).
+        cameras: add the two head cameras (RenderEngineVtk); the experiment's sessions set it
+            from ``task_space.perception`` (no cameras for ``ideal``).
+        probe_ball: add a free ball of the same size (perception accuracy tests).
 
     """
 
+    kind: str = "physics"
+    dt: float = 0.05
     time_step: float = 0.005
-    control_dt: float = 0.05
     kp: float = 100.0
     kd: float = 4.0
     effort_limit: float = 40.0
@@ -50,19 +66,49 @@ class SceneConfig:
     probe_ball: bool = False
 
     def __post_init__(self) -> None:
-        for name in ("time_step", "control_dt", "kp", "effort_limit"):
+        if self.kind != "physics":
+            raise _fixed("plant.kind", self.kind, "physics", "the iCub experiment runs on "
+                         "Drake physics only (PD actuators, the head cameras)")
+        for name in ("time_step", "dt", "kp", "effort_limit"):
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0):
-                raise ConfigError(f"scene.{name} must be a positive number, got {v!r}",
-                                  field=f"scene.{name}", value=v, expected="> 0")
+                raise ConfigError(f"plant.{name} must be a positive number, got {v!r}",
+                                  field=f"plant.{name}", value=v, expected="> 0")
         if not (np.isfinite(self.kd) and self.kd >= 0):
-            raise ConfigError(f"scene.kd must be >= 0, got {self.kd!r}", field="scene.kd",
+            raise ConfigError(f"plant.kd must be >= 0, got {self.kd!r}", field="plant.kd",
                               value=self.kd, expected=">= 0")
-        ratio = self.control_dt / self.time_step
+        ratio = self.dt / self.time_step
         if abs(ratio - round(ratio)) > 1e-9:
-            raise ConfigError(f"scene.control_dt ({self.control_dt}) must be a multiple of "
-                              f"scene.time_step ({self.time_step})", field="scene.control_dt",
-                              value=self.control_dt, expected="k * time_step")
+            raise ConfigError(f"plant.dt ({self.dt}) must be a multiple of "
+                              f"plant.time_step ({self.time_step})", field="plant.dt",
+                              value=self.dt, expected="k * time_step")
+
+
+@dataclass
+class RobotSection:
+    """The robot: fixed by the experiment, reported in the resolved scenario.
+
+    Attributes:
+        name: catalog robot ``icub-left-arm-neck`` (its URDF, limits and default posture).
+        joints: the chain: the four arm joints, then neck pitch and yaw (the servo law splits
+            the Jacobian's columns so).
+        ee_frame: ``ball``: the centre of the ball on the left hand, the point the cameras see.
+    """
+
+    name: str = CATALOG_ROBOT
+    joints: list[str] = field(default_factory=lambda: [*ARM_JOINTS, *NECK_JOINTS])
+    ee_frame: str = BALL_FRAME
+
+    def __post_init__(self) -> None:
+        for key, fixed, why in (
+                ("name", CATALOG_ROBOT, "the iCub visual-servoing experiment drives this "
+                 "catalog robot only (its ball and cameras: robots/icub/additions.yaml)"),
+                ("joints", [*ARM_JOINTS, *NECK_JOINTS], "the experiment's chain is fixed: four "
+                 "arm joints, then neck pitch and yaw"),
+                ("ee_frame", BALL_FRAME, "the experiment's task point is fixed: the centre of "
+                 "the ball on the hand")):
+            if getattr(self, key) != fixed:
+                raise _fixed(f"robot.{key}", getattr(self, key), fixed, why)
 
 
 @dataclass
@@ -79,19 +125,29 @@ class LearnerSection:
 
 
 @dataclass
-class PerceptionSection:
-    """How the ball is seen.
+class TaskSpaceSection:
+    """The controlled coordinates and how the ball is seen.
 
     Attributes:
-        mode: ``ideal`` (projection of the true centre, no rendering), ``stereo`` (rendered
-            colour pair) or ``pointcloud`` (rendered depth image, Open3D).
-        quantum: ideal mode: pixel quantization [px] (1: the camera's pixel grid; 0: exact).
+        kind: ``cartesian``, the only kind here: the *perceived* ball centre, x, y, z [m] in
+            the head frame (the reference frame of catalog robot ``icub-left-arm-neck``; a saved
+            model's header records ``cartesian``).
+        perception: ``ideal`` (projection of the true centre, no rendering), ``stereo``
+            (rendered colour pair) or ``pointcloud`` (rendered depth image, Open3D).
+        quantum: ideal perception: pixel quantization [px] (1: the camera's pixel grid; 0:
+            exact).
         target_quantum: the same for the targets (world points seen by the cameras) [px].
     """
 
-    mode: str = "ideal"
+    kind: str = "cartesian"
+    perception: str = "ideal"
     quantum: float = 1.0
     target_quantum: float = 1.0
+
+    def __post_init__(self) -> None:
+        if self.kind != "cartesian":
+            raise _fixed("task_space.kind", self.kind, "cartesian", "the iCub servo law "
+                         "controls the perceived ball centre in the head frame")
 
 
 @dataclass
@@ -168,11 +224,12 @@ class IcubScenario:
         experiment: must be ``icub-visual-servoing``.
         name: scenario name (default: the file's stem).
         description: one line on what it reproduces.
+        robot: the servoing chain (fixed: catalog ``icub-left-arm-neck``, the ball centre).
+        task_space: the perceived ball centre in the head frame, and its perception.
         learner: the Jacobian source.
-        perception: ball (and target) perception.
-        servo: the control law (kinlearn.icub.servo.ServoConfig).
-        scene: physics and actuation (kinlearn.icub.scene.SceneConfig; ``cameras`` follows
-            ``perception.mode``).
+        controller: the servo law (kinlearn.icub.servo.ServoConfig).
+        plant: physics and actuation (SceneConfig; ``cameras`` follows
+            ``task_space.perception``).
         protocol: training and tests.
         asterisk: the test figure.
         runs: independent runs (run i uses seed + i).
@@ -182,24 +239,26 @@ class IcubScenario:
     experiment: str = EXPERIMENT
     name: str = ""
     description: str = ""
+    robot: RobotSection = field(default_factory=RobotSection)
+    task_space: TaskSpaceSection = field(default_factory=TaskSpaceSection)
     learner: LearnerSection = field(default_factory=LearnerSection)
-    perception: PerceptionSection = field(default_factory=PerceptionSection)
-    servo: ServoConfig = field(default_factory=ServoConfig)
-    scene: SceneConfig = field(default_factory=SceneConfig)
+    controller: ServoConfig = field(default_factory=ServoConfig)
+    plant: SceneConfig = field(default_factory=SceneConfig)
     protocol: ProtocolSection = field(default_factory=ProtocolSection)
     asterisk: AsteriskSection = field(default_factory=AsteriskSection)
     runs: int = 1
     seed: int = 0
 
 
-_CHOICES = {"perception.mode": ("ideal", "stereo", "pointcloud"), "experiment": (EXPERIMENT,)}
+_CHOICES = {"task_space.perception": ("ideal", "stereo", "pointcloud"),
+            "experiment": (EXPERIMENT,)}
 _POSITIVE = ("protocol.train_steps", "protocol.test_every", "protocol.step_limit",
              "protocol.task_distance", "protocol.goal_threshold", "protocol.walk_box",
              "protocol.step_fraction", "protocol.reset_steps", "asterisk.radius",
              "asterisk.rays", "runs")
 
 
-_NON_NEGATIVE = ("perception.quantum", "perception.target_quantum", "protocol.explore",
+_NON_NEGATIVE = ("task_space.quantum", "task_space.target_quantum", "protocol.explore",
                  "protocol.home_tolerance", "protocol.view_margin", "protocol.min_distance",
                  "protocol.neck_margin", "protocol.sample_min_error", "seed")
 
@@ -304,7 +363,7 @@ def _build(cls: type, data: Any, source: str, prefix: str) -> Any:
         kwargs[key] = v
     try:
         return cls(**kwargs)
-    except ConfigError as exc:  # a section's own checks (ServoConfig, SceneConfig)
+    except ConfigError as exc:  # a section's own checks (robot, task space, controller, plant)
         raise ConfigError(f"{source}: {exc}", source=source, field=exc.field, value=exc.value,
                           expected=exc.expected) from None
 
@@ -327,7 +386,8 @@ def load_icub_scenario(scenario: str | Path | dict[str, Any],
     """Read (a path or a mapping), apply dotted overrides, check every key and type.
 
     Raises:
-        ConfigError: unknown key, wrong type, bad value (the message names the key).
+        ConfigError: unknown key, a key of the older schema (naming the new one), wrong type,
+            bad value (the message names the key).
     """
     if isinstance(scenario, dict):
         data, source, stem = dict(scenario), "<dict>", ""
@@ -341,6 +401,20 @@ def load_icub_scenario(scenario: str | Path | dict[str, Any],
 
         data = read_yaml(path)   # the arm scenarios' reader: a key given twice is an error
         source, stem = str(path), path.stem
+    renamed.check(data, source)
+    renamed.check_overrides(overrides or {})
+    return _load(data, source, stem, overrides)
+
+
+def load_recorded_scenario(path: Path) -> IcubScenario:
+    """A results folder's ``scenario.yaml``; one written with the older keys reads the same."""
+    from kinlearn.scenario import read_yaml
+
+    return _load(renamed.upgrade(read_yaml(path)), str(path), path.stem, None)
+
+
+def _load(data: dict[str, Any], source: str, stem: str,
+          overrides: dict[str, Any] | None) -> IcubScenario:
     data = _deep_copy(data)
     data.setdefault("name", stem or "icub-visual-servoing")
     for key, value in (overrides or {}).items():

@@ -33,7 +33,7 @@ import numpy as np
 import yaml
 
 from kinlearn.errors import KinlearnError
-from kinlearn.icub.config import IcubScenario, load_icub_scenario, scenario_dict
+from kinlearn.icub.config import IcubScenario, load_icub_scenario, load_recorded_scenario, scenario_dict
 from kinlearn.icub.description import SERVO_ROBOT
 from kinlearn.icub.session import ServoSession, TaskResult
 from kinlearn.icub.tasks import TrainingTargets, asterisk_targets
@@ -233,7 +233,7 @@ def run(scenario: str | Path | dict[str, Any], out_dir: str | Path,
     # finished runs are kept only where the folder says which scenario they ran
     done = completed_runs(out) if previous.is_file() else {}
     if done:
-        old = scenario_dict(load_icub_scenario(str(previous)))
+        old = scenario_dict(load_recorded_scenario(previous))
         refuse_other_scenario(out, previous, dict_differences(
             {k: v for k, v in old.items() if k != "runs"},
             {k: v for k, v in resolved.items() if k != "runs"}))

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from kinlearn.experiment.report import save_figure
+from kinlearn.icub.renamed import upgrade
 
 
 def read_curve(path: Path) -> dict[str, np.ndarray]:
@@ -66,7 +67,9 @@ def make_figures(out: Path, run: int = 0) -> list[Path]:
     run_dir = Path(out) / "runs" / f"{run:03d}"
     if not (run_dir / "curve.csv").is_file():
         return []
-    sc = yaml.safe_load((Path(out) / "scenario.yaml").read_text())
+    # a folder written before the DESIGN.md sections (perception.mode) draws the same
+    sc = upgrade(yaml.safe_load((Path(out) / "scenario.yaml").read_text()))
+    seen = sc["task_space"]["perception"]
     curve = read_curve(run_dir / "curve.csv")
     fig_dir = Path(out) / "figures"
     paths = []
@@ -83,7 +86,7 @@ def make_figures(out: Path, run: int = 0) -> list[Path]:
                           f"t = {s} steps: GR {curve['gr'][i]:.0f}%, PE {curve['pe'][i]:.0f}%,"
                           f"\nAE {curve['ae_deg'][i]:.1f} deg, {int(curve['n_rfs'][i])} RFs")
         axes[0][0].legend(fontsize=7, loc="lower left")
-        fig.suptitle(f"{sc['name']} ({sc['perception']['mode']} perception): asterisk, "
+        fig.suptitle(f"{sc['name']} ({seen} perception): asterisk, "
                      "learning off (thesis Fig. 9.6)", fontsize=10, y=1.06)
         path = fig_dir / "asterisk.png"
         save_figure(fig, path)
@@ -102,7 +105,7 @@ def make_figures(out: Path, run: int = 0) -> list[Path]:
     lines = ax.get_legend_handles_labels()
     lines2 = ax2.get_legend_handles_labels()
     ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], fontsize=8, loc="center right")
-    ax.set_title(f"{sc['name']} ({sc['perception']['mode']} perception): asterisk tests "
+    ax.set_title(f"{sc['name']} ({seen} perception): asterisk tests "
                  "(thesis Fig. 9.5)", fontsize=10)
     path = fig_dir / "curve.png"
     save_figure(fig, path)

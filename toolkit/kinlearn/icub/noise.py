@@ -24,8 +24,8 @@ def sample_residuals(mode: str, quantum: float, steps: int, seed: int = 0) -> di
     from kinlearn.icub.tasks import TrainingTargets
 
     sc = load_icub_scenario("icub-visual-servoing-analytic",
-                            {"perception.mode": mode, "perception.quantum": quantum,
-                             "perception.target_quantum": quantum})
+                            {"task_space.perception": mode, "task_space.quantum": quantum,
+                             "task_space.target_quantum": quantum})
     s = ServoSession(sc, seed)
     p = sc.protocol
     targets = TrainingTargets(kin_world=s.kin_world, kin_head=s.kin, rig=s.rig, radius=s.radius,

@@ -139,7 +139,7 @@ def add_scene(builder: DiagramBuilder, config: SceneConfig | None = None, *,
         plant.GetBodyByName(name, model)  # fail early with Drake's message if missing
     q_index = np.array([plant.GetJointByName(n, model).position_start() for n in robot.joints])
     integrator = builder.AddSystem(CommandIntegrator(lower=robot.lower, upper=robot.upper,
-                                                     dt=config.control_dt, q0=robot.default))
+                                                     dt=config.dt, q0=robot.default))
     integrator.set_name("command_integrator")
     builder.Connect(integrator.desired_state_output, plant.get_desired_state_input_port(model))
     if config.gravity_feedforward:

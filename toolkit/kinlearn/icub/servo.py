@@ -36,37 +36,52 @@ N_ARM = 4
 
 @dataclass(frozen=True)
 class ServoConfig:
-    """Parameters of the servo law.
+    """Parameters of the servo law: the scenario's ``controller`` section.
 
     Attributes:
+        kind: ``svd``, the only law here (both inversions use the SVD controller).
         damping: lambda of the smooth damping h(w) of both inversions (thesis 0.005).
+        secondary: arm: nullspace constraint, ``center`` (the joint-range centre, eq. 8.7) or
+            ``none`` (the same as ``secondary_gain: 0``); the neck has none.
+        secondary_gain: arm: gain of the joint-centre constraint in the nullspace [1/s].
         v_max: arm: maximal desired ball speed [m/s] (thesis 7.4: 0.30).
         accel: arm: desired acceleration [m/s^2] (thesis: v_max / 0.5 s).
-        arm_center_gain: arm: gain of the joint-centre constraint in the nullspace [1/s].
         head_gain: head: centring gain, desired target speed per metre of offset [1/s].
         head_speed: head: maximal desired lateral target speed [m/s].
         dq_max: bound on every joint speed [rad/s] (a larger command is scaled down whole).
     """
 
+    kind: str = "svd"
     damping: float = 0.005
+    secondary: str = "center"
+    secondary_gain: float = 0.5
     v_max: float = 0.30
     accel: float = 0.60
-    arm_center_gain: float = 0.5
     head_gain: float = 3.0
     head_speed: float = 0.30
     dq_max: float = 2.0
 
     def __post_init__(self) -> None:
+        if self.kind != "svd":
+            raise ConfigError(f"controller.kind = {self.kind!r}: the iCub servo law is svd only "
+                              "(its arm and neck inversions both use the SVD controller; qp is "
+                              "for the arm scenarios); expected svd", field="controller.kind",
+                              value=self.kind, expected="svd")
+        if self.secondary not in ("center", "none"):
+            raise ConfigError(f"controller.secondary = {self.secondary!r}: the iCub servo law's "
+                              "arm has the joint-centre constraint or none; expected center | "
+                              "none", field="controller.secondary", value=self.secondary,
+                              expected="center | none")
         for name in ("v_max", "accel", "head_gain", "head_speed", "dq_max"):
             v = getattr(self, name)
             if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
-                raise ConfigError(f"servo.{name} must be a finite number > 0, got {v!r}",
-                                  field=f"servo.{name}", value=v, expected="> 0")
-        for name in ("damping", "arm_center_gain"):
+                raise ConfigError(f"controller.{name} must be a finite number > 0, got {v!r}",
+                                  field=f"controller.{name}", value=v, expected="> 0")
+        for name in ("damping", "secondary_gain"):
             v = getattr(self, name)
             if not (isinstance(v, int | float) and math.isfinite(v) and v >= 0):
-                raise ConfigError(f"servo.{name} must be a finite number >= 0, got {v!r}",
-                                  field=f"servo.{name}", value=v, expected=">= 0")
+                raise ConfigError(f"controller.{name} must be a finite number >= 0, got {v!r}",
+                                  field=f"controller.{name}", value=v, expected=">= 0")
 
 
 class ServoLaw:
@@ -93,11 +108,12 @@ class ServoLaw:
         upper = np.asarray(upper, dtype=float)
         if lower.shape != (N_ARM + 2,) or upper.shape != (N_ARM + 2,):
             raise ConfigError(f"ServoLaw needs limits of {N_ARM + 2} joints, got {lower.shape}",
-                              field="servo.limits", value=lower.shape, expected="(6,)")
+                              field="lower", value=lower.shape, expected="(6,)")
         self.config = config
         self.profile = VelocityProfile(v_max=config.v_max, accel=config.accel)
-        secondary = (JointCenter(lower[:N_ARM], upper[:N_ARM], config.arm_center_gain)
-                     if config.arm_center_gain > 0 else NoSecondary())
+        center = config.secondary == "center" and config.secondary_gain > 0
+        secondary = (JointCenter(lower[:N_ARM], upper[:N_ARM], config.secondary_gain)
+                     if center else NoSecondary())
         self.arm = SvdController(damping=config.damping, secondary=secondary)
         self.head = SvdController(damping=config.damping, secondary=NoSecondary())
 

@@ -111,10 +111,10 @@ class ServoSession:
 
     def __init__(self, sc: IcubScenario, seed: int) -> None:
         self.sc = sc
-        self.dt = sc.scene.control_dt
-        self.sd: ServoDiagram = build_servo_plant(perception=sc.perception.mode,
-                                                  scene_config=sc.scene,
-                                                  quantum=sc.perception.quantum)
+        self.dt = sc.plant.dt
+        self.sd: ServoDiagram = build_servo_plant(perception=sc.task_space.perception,
+                                                  scene_config=sc.plant,
+                                                  quantum=sc.task_space.quantum)
         scene = self.sd.scene
         self.robot = scene.robot
         self.kin = Kinematics(self.robot)
@@ -125,7 +125,7 @@ class ServoSession:
         self.radius = scene.additions.ball.radius
         o, R = view_frame(self.rig)
         self.law = ServoLaw(view_origin=o, view_rotation=R, lower=self.robot.lower,
-                            upper=self.robot.upper, config=sc.servo)
+                            upper=self.robot.upper, config=sc.controller)
         self.source: JacobianSource
         if sc.learner.name == "analytic":
             self.source = AnalyticSource()
@@ -165,7 +165,7 @@ class ServoSession:
         """The target as the cameras see it, in the head frame [m]."""
         X = obs.X_WH
         p_H = X[:3, :3].T @ (np.asarray(target_W, float) - X[:3, 3])
-        q = self.sc.perception.target_quantum
+        q = self.sc.task_space.target_quantum
         if q <= 0:
             return p_H
         seen = seen_point(p_H, self.rig, q)
@@ -176,7 +176,7 @@ class ServoSession:
         self._dq.FixValue(self.ctx, np.asarray(dq, dtype=float))
         self._k += 1
         self.ticks += 1
-        self.sim.AdvanceTo(self._k * self.dt - 0.5 * self.sc.scene.time_step)
+        self.sim.AdvanceTo(self._k * self.dt - 0.5 * self.sc.plant.time_step)
 
     def teleport(self, q: FloatArray) -> None:
         """Put the robot at q [rad] at rest (between ticks); the next transition is no sample."""

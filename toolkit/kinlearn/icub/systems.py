@@ -351,7 +351,7 @@ def _add_sensing(builder: DiagramBuilder, perception: str, scene_config: SceneCo
 
     if perception not in PERCEPTION_MODES:
         raise ConfigError(f"unknown perception {perception!r}; expected one of "
-                          f"{', '.join(PERCEPTION_MODES)}", field="perception.mode",
+                          f"{', '.join(PERCEPTION_MODES)}", field="task_space.perception",
                           value=perception, expected=" | ".join(PERCEPTION_MODES))
     scene = add_scene(builder, replace(scene_config, cameras=perception != "ideal"))
     plant = scene.plant
@@ -439,7 +439,7 @@ def build_servo_loop(*, perception: str, jacobian_factory, law_factory,  # noqa:
     if jac.HasInputPort("x"):
         builder.Connect(sensor.position_output, jac.GetInputPort("x"))
     ctrl = builder.AddSystem(ServoController(law=law_factory(rig, robot),
-                                             dt=scene_config.control_dt, q_home=q_home))
+                                             dt=scene_config.dt, q_home=q_home))
     ctrl.set_name("servo_controller")
     builder.Connect(jac.GetOutputPort("J"), ctrl.J_input)
     builder.Connect(sensor.position_output, ctrl.ball_input)
