@@ -179,6 +179,11 @@ class ProtocolConfig:
             the constraint's nullspace motion is the exploration that excites the joint
             directions the task does not; in a test (learning off) it only leaks through the
             learned Jacobian's wrong nullspace into the task space (docs/results.md); >= 0.
+        explore: training only: standard deviation [rad/s] of Gaussian noise added to every
+            joint's velocity command (motor babbling, beyond the thesis; one draw per training
+            step from the run's own stream, :class:`kinlearn.control.exploring.ExploringController`);
+            it excites the joint directions goal babbling leaves still (docs/results.md,
+            "Exploration noise in training"); >= 0, 0 (default): none, the thesis' protocol.
     """
 
     train_steps: int = 200_000
@@ -194,6 +199,7 @@ class ProtocolConfig:
     learn_at_limits: bool = False
     train_from_start: bool = False
     test_secondary_gain: float | None = None
+    explore: float = 0.0
 
 
 @dataclass
@@ -430,6 +436,7 @@ _RANGES: tuple[tuple[str, str, str, str], ...] = (
     ("protocol.accel", _GT0, "[task units/s^2]", ""),
     ("protocol.sample_min_error", _GE0, "[task units/s]", "(0 keeps all samples)"),
     ("protocol.test_secondary_gain", _GE0, "[1/s]", "or null"),
+    ("protocol.explore", _GE0, "[rad/s]", "(0: no noise)"),
     ("controller.damping", _GE0, "", ""),
     ("controller.secondary_gain", _GE0, "[1/s]", ""),
     ("controller.posture_joint", _GE0, "", "(a 0-based joint index)"),

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from kinlearn.control import make_controller
+from kinlearn.control.exploring import ExploringController
 from kinlearn.errors import ConfigError
 from kinlearn.experiment.samples import SampleBuilder
 from kinlearn.experiment.sources import AnalyticSource, JacobianSource, LearnedSource
@@ -162,5 +163,9 @@ def parts_of(sc: Scenario, seed: int) -> RunParts:
     p = sc.protocol
     tests = test_set(tk, p.test_tasks, seed=p.test_seed, delta_min=p.task_distance)
     training = TaskStream(tk, seed=seed, delta_min=p.task_distance)
+    controller, test_controller = controller_of(sc, robot), test_controller_of(sc, robot)
+    if p.explore > 0:   # the noise in training only: the tests get the plain controller
+        test_controller = test_controller or controller_of(sc, robot)
+        controller = ExploringController(controller, p.explore, seed)
     return RunParts(robot, tk, source_of(sc, robot, tk.dim, seed, tk.task_map.periodic),
-                    controller_of(sc, robot), tests, training, test_controller_of(sc, robot))
+                    controller, tests, training, test_controller)
