@@ -74,14 +74,20 @@ def test_an_interrupted_icub_run_summarizes_the_runs_it_finished(tmp_path, monke
     assert (tmp_path / "figures" / "curve.png").is_file()
 
 
-def test_icub_runs_without_their_scenario_file_are_run_again(tmp_path):
+def test_icub_runs_without_their_scenario_file_are_refused_and_kept(tmp_path):
+    """As for the arm: which scenario they ran is unknown, so they are neither reused nor
+    overwritten."""
+    from kinlearn.errors import ConfigError
     from kinlearn.icub.experiment import run
 
     run("icub-visual-servoing-analytic", tmp_path, SHORT, progress=False)
     (tmp_path / "scenario.yaml").unlink()
     stamp = (tmp_path / "runs/000/result.json").stat().st_mtime_ns
-    run("icub-visual-servoing-analytic", tmp_path, SHORT, progress=False)
-    assert (tmp_path / "runs/000/result.json").stat().st_mtime_ns != stamp
+    with pytest.raises(ConfigError, match="no scenario.yaml") as err:
+        run("icub-visual-servoing-analytic", tmp_path, SHORT, progress=False)
+    assert err.value.field == "--out"
+    assert (tmp_path / "runs/000/result.json").stat().st_mtime_ns == stamp
+    assert not (tmp_path / "scenario.yaml").exists()
 
 
 def test_any_learner_plugin_by_name(tmp_path):
@@ -236,4 +242,5 @@ def test_options_an_icub_run_cannot_use_are_named_not_dropped(tmp_path, capsys):
                  "--set", "protocol.train_steps=20", "--set", "protocol.test_every=20"])
     assert code == 0
     err = capsys.readouterr().err
-    assert "--workers and --engine ignored: the iCub runs go one after another" in err
+    assert "kinlearn: --engine ignored: every iCub run is its Drake diagram" in err
+    assert "--workers" not in err          # honoured (tests/test_icub_parallel.py)

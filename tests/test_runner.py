@@ -91,8 +91,8 @@ def test_an_interrupt_of_the_worker_pool_keeps_the_runs_it_finished(tmp_path, mo
     """Ctrl-C with --workers 2: the summary covers every run whose result.json is on disk."""
     import kinlearn.experiment.runner as runner
 
-    def finish_one_then_interrupt(sc_dict, todo, out, workers, bar):
-        runner.execute_run(sc_dict, todo[0], str(out), None)  # a worker finished run 000
+    def finish_one_then_interrupt(run, todo, out, workers, bar):
+        run(todo[0], str(out), None)  # a worker finished run 000
         raise KeyboardInterrupt
 
     monkeypatch.setattr(runner, "_parallel", finish_one_then_interrupt)

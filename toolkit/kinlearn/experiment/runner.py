@@ -8,7 +8,9 @@ import os
 import sys
 import threading
 import time
+from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -67,7 +69,7 @@ def execute_run(sc_dict: dict[str, Any], index: int, out: str, queue: Any = None
     return result
 
 
-class _Progress:
+class Progress:
     """A tqdm bar over all test phases of all runs, fed from a queue."""
 
     def __init__(self, total: int, enabled: bool, desc: str) -> None:
@@ -98,6 +100,19 @@ class _Progress:
             self.bar.close()
 
 
+def refuse_unknown_runs(out: Path) -> None:
+    """Refuse a folder with finished runs but no scenario.yaml (nothing in it is touched).
+
+    Runs of an unknown scenario must not pass for this one's, nor be overwritten.
+    """
+    n = len(completed_runs(out))
+    if n:
+        raise ConfigError(f"--out {out}: holds {n} finished run(s) but no scenario.yaml, so "
+                          "which scenario they ran is unknown; pass another --out, or move its "
+                          "runs/ away", source="<command line>", field="--out", value=str(out),
+                          expected="a new folder or a results folder with its scenario.yaml")
+
+
 def run_scenario(sc: Scenario, out: Path, *, workers: int = 1, progress: bool = True,
                  backend: str = "local") -> dict[str, Any]:
     """Run every not yet completed run of ``sc`` into ``out``; return the summary.
@@ -108,10 +123,7 @@ def run_scenario(sc: Scenario, out: Path, *, workers: int = 1, progress: bool = 
     instance with ``workers`` CPUs is started unless one is running or ``RAY_ADDRESS`` names a
     cluster).
     """
-    if backend not in ("local", "ray"):
-        raise ConfigError(f"--backend {backend!r}: expected 'local' or 'ray'",
-                          source="<command line>", field="--backend", value=backend,
-                          expected="local | ray")
+    check_backend(backend)
     if out.exists() and not out.is_dir():
         raise ConfigError(f"--out {out}: exists and is not a folder", source="<command line>",
                           field="--out", value=str(out), expected="a folder (new or a results folder)")
@@ -121,12 +133,8 @@ def run_scenario(sc: Scenario, out: Path, *, workers: int = 1, progress: bool = 
     previous = out / "scenario.yaml"
     if previous.is_file() and completed_runs(out):
         refuse_other_scenario(out, previous, _differences(previous, sc))
-    elif completed_runs(out):   # runs of an unknown scenario must not pass for this one's
-        raise ConfigError(f"--out {out}: holds {len(completed_runs(out))} finished run(s) but "
-                          "no scenario.yaml, so which scenario they ran is unknown; pass another "
-                          "--out, or move its runs/ away", source="<command line>",
-                          field="--out", value=str(out),
-                          expected="a new folder or a results folder with its scenario.yaml")
+    else:
+        refuse_unknown_runs(out)
     atomic_write_bytes(previous, scenario_text.encode())
     done = {i: r for i, r in completed_runs(out).items() if i < sc.runs}
     extra = sorted(set(completed_runs(out)) - set(done))
@@ -141,33 +149,11 @@ def run_scenario(sc: Scenario, out: Path, *, workers: int = 1, progress: bool = 
         notice = compile_notice(sc.learner.name)
         if notice:
             print(notice, file=sys.stderr)
-    bar = _Progress(len(todo) * n_phases, progress and bool(todo), sc.name)
+    bar = Progress(len(todo) * n_phases, progress and bool(todo), sc.name)
     if done:
         print(f"{out}: {len(done)} completed run(s) kept, {len(todo)} to run", file=sys.stderr)
-    sc_dict = _as_dict(sc)
-    results = dict(done)
-    interrupted = False
-    failure: Exception | None = None
-    try:
-        with sigterm_as_interrupt():   # a terminated run summarizes what finished, as Ctrl-C
-            if backend == "ray" and todo:
-                results.update(_ray(sc_dict, todo, out, workers, bar, n_phases))
-            elif workers <= 1 or len(todo) <= 1:
-                for i in todo:
-                    results[i] = execute_run(sc_dict, i, str(out), _Direct(bar, i))
-            else:
-                results.update(_parallel(sc_dict, todo, out, workers, bar))
-    except KeyboardInterrupt:
-        interrupted = True
-    except Exception as exc:  # noqa: BLE001 - re-raised below, after the summary
-        failure = exc
-    finally:
-        bar.close()
-    if interrupted or failure is not None:
-        # the runs that finished before the interrupt or the failure are on disk (result.json
-        # is written last), whichever worker or backend ran them
-        results.update({i: r for i, r in completed_runs(out).items()
-                        if i < sc.runs and i not in results})
+    results, stop = run_all(partial(execute_run, _as_dict(sc)), todo, done, out, sc.runs,
+                            workers=workers, backend=backend, bar=bar, phases=n_phases)
     ordered = [results[i] for i in sorted(results)]
     summary = summarize(sc.name, ordered)
     write_json(out / "summary.json", summary)
@@ -178,15 +164,89 @@ def run_scenario(sc: Scenario, out: Path, *, workers: int = 1, progress: bool = 
             make_figures(out)
         except Exception as exc:  # noqa: BLE001 - figures must not lose the numbers
             print(f"kinlearn: figures not written: {exc}", file=sys.stderr)
-    if interrupted:
-        print(f"kinlearn: interrupted; {len(ordered)} finished run(s) kept in {out}",
+    raise_stop(stop, out, len(ordered))
+    return summary
+
+
+def check_backend(backend: str) -> None:
+    """Refuse a ``--backend`` other than ``local`` and ``ray``.
+
+    Raises:
+        ConfigError: naming the option and its choices.
+    """
+    if backend not in ("local", "ray"):
+        raise ConfigError(f"--backend {backend!r}: expected 'local' or 'ray'",
+                          source="<command line>", field="--backend", value=backend,
+                          expected="local | ray")
+
+
+RunFn = Callable[[int, str, Any], dict[str, Any]]
+"""One run of an experiment: ``run(index, out, queue)`` writes ``out/runs/NNN`` (result.json
+last) and returns its result; it puts ``(index, row)`` on ``queue`` (if not None) after each
+test phase, ``row`` holding at least ``train_step``, ``gr`` and ``ae_deg``. Picklable (a
+module-level function, or a ``functools.partial`` of one binding the scenario), so that worker
+processes and Ray tasks can run it."""
+
+
+def in_process(todo: list[int], workers: int, backend: str) -> bool:
+    """Whether :func:`run_pending` runs ``todo`` here, one after another."""
+    return backend != "ray" and (workers <= 1 or len(todo) <= 1)
+
+
+def run_pending(run: RunFn, todo: list[int], out: Path, *, workers: int, backend: str,
+                bar: Progress, phases: int) -> dict[int, dict[str, Any]]:
+    """The results of ``run`` for each index of ``todo``.
+
+    As Ray tasks (``backend`` ray), in ``workers`` worker processes, or here one after another
+    (see :func:`in_process`).
+    """
+    if not todo:
+        return {}
+    if backend == "ray":
+        return _ray(run, todo, out, workers, bar, phases)
+    if in_process(todo, workers, backend):
+        return {i: run(i, str(out), _Direct(bar, i)) for i in todo}
+    return _parallel(run, todo, out, workers, bar)
+
+
+def run_all(run: RunFn, todo: list[int], done: dict[int, dict[str, Any]], out: Path,
+            runs: int, *, workers: int, backend: str, bar: Progress, phases: int,
+            ) -> tuple[dict[int, dict[str, Any]], BaseException | None]:
+    """Run ``todo`` (:func:`run_pending`); the results, with ``done``'s, and what stopped it.
+
+    The stop is a KeyboardInterrupt (also for SIGTERM), a run's exception, or None if all ran.
+    On a stop, the runs that finished are read from ``out`` (result.json is written last),
+    whichever worker or backend ran them; the caller summarizes them, then calls
+    :func:`raise_stop`. ``bar`` is closed.
+    """
+    results = dict(done)
+    stop: BaseException | None = None
+    try:
+        with sigterm_as_interrupt():   # a terminated run summarizes what finished, as Ctrl-C
+            results.update(run_pending(run, todo, out, workers=workers, backend=backend,
+                                       bar=bar, phases=phases))
+    except KeyboardInterrupt as exc:
+        stop = exc
+    except Exception as exc:  # noqa: BLE001 - re-raised by raise_stop, after the summary
+        stop = exc
+    finally:
+        bar.close()
+    if stop is not None:
+        results.update({i: r for i, r in completed_runs(out).items()
+                        if i < runs and i not in results})
+    return results, stop
+
+
+def raise_stop(stop: BaseException | None, out: Path, finished: int) -> None:
+    """Say how many finished runs ``out`` keeps and re-raise ``stop`` (nothing if None)."""
+    if stop is None:
+        return
+    if isinstance(stop, KeyboardInterrupt):
+        print(f"kinlearn: interrupted; {finished} finished run(s) kept in {out}",
               file=sys.stderr)
         raise KeyboardInterrupt
-    if failure is not None:
-        print(f"kinlearn: a run failed; {len(ordered)} finished run(s) kept in {out}",
-              file=sys.stderr)
-        raise failure
-    return summary
+    print(f"kinlearn: a run failed; {finished} finished run(s) kept in {out}", file=sys.stderr)
+    raise stop
 
 
 def require_plugin(sc: Scenario) -> None:
@@ -245,15 +305,16 @@ def dict_differences(a: Any, b: Any, prefix: str = "") -> list[tuple[str, Any, A
 class _Direct:
     """Queue stand-in for in-process runs: updates the bar directly."""
 
-    def __init__(self, bar: _Progress, index: int) -> None:
+    def __init__(self, bar: Progress, index: int) -> None:
         self.bar, self.index = bar, index
 
     def put(self, item: tuple[int, dict[str, Any]]) -> None:
         self.bar.update(*item)
 
 
-def _parallel(sc_dict: dict[str, Any], todo: list[int], out: Path, workers: int,
-              bar: _Progress) -> dict[int, dict[str, Any]]:
+def _parallel(run: RunFn, todo: list[int], out: Path, workers: int,
+              bar: Progress) -> dict[int, dict[str, Any]]:
+    """The runs in ``workers`` spawned worker processes, their phases fed to ``bar``."""
     ctx = mp.get_context("spawn")
     manager = ctx.Manager()
     queue = manager.Queue()
@@ -273,7 +334,7 @@ def _parallel(sc_dict: dict[str, Any], todo: list[int], out: Path, workers: int,
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
     try:
         with sigterm_as_interrupt():  # a terminated run stops its workers, as Ctrl-C does
-            futures = {pool.submit(execute_run, sc_dict, i, str(out), queue): i for i in todo}
+            futures = {pool.submit(run, i, str(out), queue): i for i in todo}
             pending = set(futures)
             while pending:
                 finished, pending = wait(pending, return_when=FIRST_COMPLETED)
@@ -290,8 +351,8 @@ def _parallel(sc_dict: dict[str, Any], todo: list[int], out: Path, workers: int,
     return results
 
 
-def _ray(sc_dict: dict[str, Any], todo: list[int], out: Path, workers: int,
-         bar: _Progress, phases: int) -> dict[int, dict[str, Any]]:
+def _ray(run: RunFn, todo: list[int], out: Path, workers: int,
+         bar: Progress, phases: int) -> dict[int, dict[str, Any]]:
     """The runs as Ray tasks (each writes its own folder, as a worker process does)."""
     try:
         import ray
@@ -303,8 +364,8 @@ def _ray(sc_dict: dict[str, Any], todo: list[int], out: Path, workers: int,
             ray.init(log_to_driver=False)
         else:
             ray.init(num_cpus=max(1, workers), include_dashboard=False, log_to_driver=False)
-    task = ray.remote(num_cpus=1)(execute_run)
-    refs = {task.remote(sc_dict, i, str(out.resolve())): i for i in todo}
+    task = ray.remote(num_cpus=1)(_ray_task)
+    refs = {task.remote(run, i, str(out.resolve())): i for i in todo}
     results: dict[int, dict[str, Any]] = {}
     pending = list(refs)
     try:
@@ -319,6 +380,11 @@ def _ray(sc_dict: dict[str, Any], todo: list[int], out: Path, workers: int,
             ray.cancel(ref, force=True)
         raise
     return results
+
+
+def _ray_task(run: RunFn, index: int, out: str) -> dict[str, Any]:
+    """A Ray task's body (Ray wraps functions, not partials): one run, without phase reports."""
+    return run(index, out, None)
 
 
 def resolved(sc: Scenario) -> dict[str, Any]:
@@ -389,15 +455,9 @@ def run_command(args: argparse.Namespace) -> int:
     if raw.get("experiment") == "icub-visual-servoing":
         from kinlearn.icub.experiment import run as icub_run
 
-        if args.backend != "local":
-            raise KinlearnError(f"--backend {args.backend}: the iCub scenarios run locally only")
-        ignored = [opt for opt, given in (("--workers", (args.workers or 1) > 1),
-                                          ("--engine", bool(getattr(args, "engine", None))))
-                   if given]
-        if ignored:   # said, not silently dropped
-            print(f"kinlearn: {' and '.join(ignored)} ignored: the iCub runs go one after "
-                  "another, each in its Drake diagram (its physics, cameras and servo loop)",
-                  file=sys.stderr)
+        if getattr(args, "engine", None):   # said, not silently dropped
+            print("kinlearn: --engine ignored: every iCub run is its Drake diagram (its "
+                  "physics, cameras and servo loop)", file=sys.stderr)
 
         overrides = parse_overrides(args.set)
         if args.runs is not None:
@@ -407,7 +467,8 @@ def run_command(args: argparse.Namespace) -> int:
         out = Path(args.out) if args.out else Path("results") / Path(args.scenario).stem
         try:
             summary = icub_run(str(find_scenario(args.scenario)), out, overrides,
-                               progress=not args.no_progress)
+                               progress=not args.no_progress, workers=args.workers or 1,
+                               backend=args.backend)
         except KeyboardInterrupt:
             return 130
         print_table(summary, f"{Path(args.scenario).stem}: asterisk test ({out})")

@@ -26,6 +26,8 @@ import io
 import json
 import sys
 import time
+from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -117,8 +119,13 @@ def _save_legs(path: Path, phases: dict[int, list[TaskResult]], center: list[flo
     atomic_write_bytes(path, buf.getvalue())
 
 
-def run_one(sc: IcubScenario, index: int, out: Path, progress: bool = True) -> dict[str, Any]:
-    """One run (seed = sc.seed + index); writes ``runs/NNN`` and returns its result."""
+def run_one(sc: IcubScenario, index: int, out: Path, progress: bool = True,
+            on_phase: Callable[[dict[str, Any]], None] | None = None) -> dict[str, Any]:
+    """One run (seed = sc.seed + index); writes ``runs/NNN`` and returns its result.
+
+    ``progress``: a bar over its training steps; ``on_phase``: called with each test's
+    ``curve.csv`` row.
+    """
     seed = sc.seed + index
     run_dir = out / "runs" / f"{index:03d}"
     t0 = time.perf_counter()
@@ -179,6 +186,8 @@ def run_one(sc: IcubScenario, index: int, out: Path, progress: bool = True) -> d
                "seconds": time.perf_counter() - t0}
         curve.append(row)
         _write_curve(run_dir / "curve.csv", curve)
+        if on_phase is not None:
+            on_phase(row)
     if bar is not None:
         bar.close()
     _save_legs(run_dir / "asterisk.npz", phases, sc.asterisk.center)
@@ -196,6 +205,21 @@ def run_one(sc: IcubScenario, index: int, out: Path, progress: bool = True) -> d
     return result
 
 
+def run_worker(sc: IcubScenario, index: int, out: str, queue: Any = None) -> dict[str, Any]:
+    """:func:`run_one` in a worker process or a Ray task (a ``RunFn`` of the runner).
+
+    Each test's row goes to ``queue`` as ``(index, row)``, for one bar over all runs' tests.
+    """
+    report = None if queue is None else lambda row: queue.put((index, row))
+    return run_one(sc, index, Path(out), progress=False, on_phase=report)
+
+
+def _run_here(sc: IcubScenario, progress: bool, index: int, out: str, queue: Any = None,
+              ) -> dict[str, Any]:
+    """:func:`run_one` in this process, with its bar over training steps."""
+    return run_one(sc, index, Path(out), progress=progress)
+
+
 def summarize(name: str, results: list[dict[str, Any]]) -> dict[str, Any]:
     """summary.json: per run seed + final metrics; median, q25, q75, min, max over runs."""
     runs = [{"seed": r["seed"], "final": r["final"]} for r in results]
@@ -208,24 +232,42 @@ def summarize(name: str, results: list[dict[str, Any]]) -> dict[str, Any]:
 
 
 def run(scenario: str | Path | dict[str, Any], out_dir: str | Path,
-        overrides: dict[str, Any] | None = None, *, progress: bool = True) -> dict[str, Any]:
+        overrides: dict[str, Any] | None = None, *, progress: bool = True, workers: int = 1,
+        backend: str = "local") -> dict[str, Any]:
     """Run an ``experiment: icub-visual-servoing`` scenario; returns ``summary.json``'s data.
 
     Args:
         scenario: a YAML path, a shipped scenario name, or the scenario as a mapping.
         out_dir: the results folder (created; finished runs of the same scenario are kept, more
-            runs are added to them; a folder with finished runs of another scenario is refused).
+            runs are added to them; a folder with finished runs of another scenario, or without
+            its ``scenario.yaml``, is refused and left as it is).
         overrides: dotted-key overrides, e.g. ``{"protocol.train_steps": 2000}``.
         progress: show a progress bar on stderr.
+        workers: run up to this many runs at once in worker processes (each builds its own
+            Drake diagram; the numbers are those of runs one after another).
+        backend: ``local`` (this process, or ``workers`` worker processes) or ``ray`` (Ray
+            tasks, as for the arm scenarios: :func:`kinlearn.experiment.runner.run_scenario`).
 
     Raises:
-        ConfigError: ``out_dir`` holds finished runs of a different scenario.
-        KeyboardInterrupt: after the summary and figures of the runs finished so far are
-            written.
+        ConfigError: ``out_dir`` holds finished runs of a different or an unknown scenario
+            (no ``scenario.yaml``); ``backend`` is
+            neither ``local`` nor ``ray``.
+        KeyboardInterrupt: (also on SIGTERM) after the summary and figures of the runs finished
+            so far are written.
     """
     from kinlearn.experiment.results import completed_runs
-    from kinlearn.experiment.runner import dict_differences, refuse_other_scenario
+    from kinlearn.experiment.runner import (
+        Progress,
+        check_backend,
+        dict_differences,
+        in_process,
+        raise_stop,
+        refuse_other_scenario,
+        refuse_unknown_runs,
+        run_all,
+    )
 
+    check_backend(backend)
     sc = load_icub_scenario(scenario, overrides)
     out = Path(out_dir)
     resolved = scenario_dict(sc)
@@ -237,24 +279,29 @@ def run(scenario: str | Path | dict[str, Any], out_dir: str | Path,
         refuse_other_scenario(out, previous, dict_differences(
             {k: v for k, v in old.items() if k != "runs"},
             {k: v for k, v in resolved.items() if k != "runs"}))
+    else:
+        refuse_unknown_runs(out)
     finished = {i: r for i, r in done.items() if i < sc.runs}
     atomic_write_bytes(previous, yaml.safe_dump(resolved, sort_keys=False).encode())
     if progress:
         notice = compile_notice(sc.learner.name)
         if notice:
             print(notice, file=sys.stderr)
-    try:
-        for i in range(sc.runs):
-            if i not in finished:
-                finished[i] = run_one(sc, i, out, progress=progress)
-    except KeyboardInterrupt:
-        if finished:   # every finished run, in run order; a failing figure must not hide ^C
-            try:
-                _summarize_into(out, sc.name, [finished[i] for i in sorted(finished)])
-            except Exception as exc:  # noqa: BLE001 - reported, the interrupt goes on
-                print(f"{out}: the summary of the finished runs failed: {exc}", file=sys.stderr)
-        raise
-    return _summarize_into(out, sc.name, [finished[i] for i in range(sc.runs)])
+    todo = [i for i in range(sc.runs) if i not in finished]
+    here = in_process(todo, workers, backend)   # here: each run's bar over its training steps
+    phases = -(-sc.protocol.train_steps // sc.protocol.test_every)
+    bar = Progress(len(todo) * phases, progress and bool(todo) and not here, sc.name)
+    runner = partial(_run_here, sc, progress) if here else partial(run_worker, sc)
+    results, stop = run_all(runner, todo, finished, out, sc.runs, workers=workers,
+                            backend=backend, bar=bar, phases=phases)
+    ordered = [results[i] for i in sorted(results)]
+    if stop is not None and ordered:   # every finished run, in run order; a failing figure
+        try:                           # must not hide the interrupt or the failure
+            _summarize_into(out, sc.name, ordered)
+        except Exception as exc:  # noqa: BLE001 - reported, the interrupt or failure goes on
+            print(f"{out}: the summary of the finished runs failed: {exc}", file=sys.stderr)
+    raise_stop(stop, out, len(ordered))
+    return _summarize_into(out, sc.name, ordered)
 
 
 def _summarize_into(out: Path, name: str, results: list[dict[str, Any]]) -> dict[str, Any]:
