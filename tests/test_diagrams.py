@@ -19,6 +19,7 @@ def test_drake_and_direct_engines_give_the_same_numbers(name):
     a, b = run_direct(sc, seed=2), run_drake(sc, seed=2)
     assert a.curve == b.curve
     assert a.tasks == b.tasks and len(a.tasks) == sc.protocol.test_tasks
+    assert a.control_steps == b.control_steps > 300   # every tick, resets included
     if hasattr(a.parts.source, "learner"):
         q = np.full(7, 0.3)
         np.testing.assert_array_equal(a.parts.source.learner.jacobian(q),
@@ -38,6 +39,7 @@ def test_both_engines_agree_when_every_training_task_starts_from_its_posture():
     sc = _short("arm7-cartesian-linear", **{"protocol.train_from_start": True})
     a, b = run_direct(sc, seed=4), run_drake(sc, seed=4)
     assert a.curve == b.curve and a.final["train_tasks"] > 0
+    assert a.control_steps == b.control_steps
 
 
 def test_qp_controller_runs_in_the_diagram():

@@ -63,6 +63,34 @@ def test_only_training_explores_and_both_engines_agree():
     assert a.curve != plain.curve   # the noise changed what was learned
 
 
+def test_with_the_training_gain_in_tests_too_only_training_explores():
+    """protocol.test_secondary_gain null: the tests get a plain copy of the controller."""
+    sc = _short("arm7-cartesian-linear", **{"protocol.explore": 0.2,
+                                            "protocol.test_secondary_gain": None})
+    parts = parts_of(sc, 0)
+    assert isinstance(parts.controller, ExploringController)
+    assert parts.test_controller is not None
+    assert not isinstance(parts.test_controller, ExploringController)
+    assert parts.test_controller.secondary.gain == sc.controller.secondary_gain
+    a, b = run_direct(sc, seed=1), run_drake(sc, seed=1)
+    assert a.curve == b.curve and a.tasks == b.tasks
+
+
+def test_a_model_trained_with_noise_tests_the_same_without_training(tmp_path):
+    """The final test after noisy training equals a test of the saved model alone."""
+    from kinlearn.learning import save
+
+    sc = _short("arm7-cartesian-linear", **{"protocol.explore": 0.3})
+    trained = run_direct(sc, seed=0)
+    save(trained.parts.source.learner, tmp_path / "m.npz")
+    again = run_direct(_short("arm7-cartesian-linear", **{
+        "protocol.explore": 0.3, "protocol.train_steps": 0,
+        "learner.init_from": str(tmp_path / "m.npz"), "learner.params": {}}), seed=0)
+    assert again.tasks == trained.tasks
+    for key in ("gr", "pe", "ae_deg", "steps", "jac_err"):
+        assert again.final[key] == trained.final[key], key
+
+
 def test_without_training_the_noise_changes_nothing():
     """With train_steps 0 the run is one test phase: explore must not touch it."""
     base = {"protocol.train_steps": 0}

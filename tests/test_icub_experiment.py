@@ -74,6 +74,31 @@ def test_an_interrupted_icub_run_summarizes_the_runs_it_finished(tmp_path, monke
     assert (tmp_path / "figures" / "curve.png").is_file()
 
 
+def test_the_figures_come_from_a_finished_run_the_summary_covers(tmp_path, monkeypatch):
+    """An unfinished run 0 (its curve.csv on disk, no result.json) is not drawn; run 1 is."""
+    import kinlearn.icub.experiment as experiment
+    import kinlearn.icub.figures as figures
+    from kinlearn.experiment.results import summarized_curves, summarized_runs
+
+    def interrupted(sc, index, out, progress=True):
+        raise KeyboardInterrupt
+
+    experiment.run("icub-visual-servoing-analytic", tmp_path, {**SHORT, "runs": 2},
+                   progress=False)
+    (tmp_path / "runs/000/result.json").unlink()    # run 0 as if it had been interrupted
+    drawn = []
+    monkeypatch.setattr(experiment, "run_one", interrupted)
+    monkeypatch.setattr(figures, "make_figures", lambda out, run=0: drawn.append(run) or [])
+    with pytest.raises(KeyboardInterrupt):
+        experiment.run("icub-visual-servoing-analytic", tmp_path, {**SHORT, "runs": 2},
+                       progress=False)
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summarized_runs(summary) == [1] and drawn == [1]
+    assert len(summarized_curves(tmp_path, summary)) == 1
+    monkeypatch.undo()
+    assert figures.make_figures(tmp_path, 0) == []      # no result.json: nothing to draw
+
+
 def test_icub_runs_without_their_scenario_file_are_refused_and_kept(tmp_path):
     """As for the arm: which scenario they ran is unknown, so they are neither reused nor
     overwritten."""

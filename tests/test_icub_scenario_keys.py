@@ -98,6 +98,22 @@ def test_an_old_key_in_a_set_names_the_new_one(key, value, message, new):
     assert (info.value.field, info.value.expected) == (key, new)
 
 
+def test_an_old_key_inside_a_whole_section_set_names_the_new_one():
+    with pytest.raises(ConfigError) as info:
+        load_icub_scenario(ANALYTIC, {"plant": {"control_dt": 0.04}})
+    assert "`plant.control_dt` is now `plant.dt`" in str(info.value)
+    assert (info.value.field, info.value.value, info.value.expected) == (
+        "plant.control_dt", 0.04, "plant.dt")
+
+
+def test_the_error_of_a_renamed_key_in_an_old_section_carries_its_value(tmp_path):
+    path = tmp_path / "old.yaml"
+    path.write_text("experiment: icub-visual-servoing\nservo: {v_max: 0.2, arm_center_gain: 0.7}\n")
+    with pytest.raises(ConfigError) as info:
+        load_icub_scenario(path)
+    assert (info.value.field, info.value.value) == ("servo.arm_center_gain", 0.7)
+
+
 def test_an_old_key_on_the_command_line_is_a_one_line_error(capsys):
     from kinlearn.cli import main
 

@@ -91,6 +91,7 @@ def test_both_engines_run_the_physics_plant_to_the_same_numbers(name):
                               "protocol.test_tasks": 4, "plant.kind": "physics"})
     a, b = run_direct(sc, seed=1), run_drake(sc, seed=1)
     assert a.curve == b.curve and a.tasks == b.tasks
+    assert a.control_steps == b.control_steps
     kin = load_scenario(name, {"protocol.train_steps": 200, "protocol.test_every": 100,
                                "protocol.test_tasks": 4})
     assert run_direct(kin, seed=1).curve != a.curve      # the dynamics change the run

@@ -36,7 +36,8 @@ class RunResult:
         curve: one row per test phase (see protocol.CURVE_FIELDS).
         final: the metrics of the last test phase.
         parts: the run's pieces (the learner is ``parts.source.learner`` for learned sources).
-        control_steps: control steps simulated (training and test).
+        control_steps: control ticks simulated: training, test and reset ticks and the last
+            one, as the Drake diagram counts them (:func:`kinlearn.diagrams.ticks_of`).
         tasks: the last test phase per task, in the test set's order: ``{gr, pe, ae_deg,
             steps}`` each (``final`` holds their means).
     """
@@ -78,6 +79,7 @@ def run_direct(sc: Scenario, seed: int,
     steps = 0
     learn = False
     while True:
+        steps += 1   # one tick: a reset or a step, and the last one that ends the protocol
         if cmd.reset is not None:
             q = cmd.reset.copy() if physics is None else physics.reset(cmd.reset)
             source.reset()
@@ -97,7 +99,6 @@ def run_direct(sc: Scenario, seed: int,
         else:
             dq = c.step(J, desired_velocity(x, cmd.target, cmd.t, profile, dt=dt), q, dt)
             q = _clip(q + dq * dt, lower, upper) if physics is None else physics.step(dq)
-        steps += 1
     final = dict(machine.curve[-1])
     return RunResult(seed=seed, curve=machine.curve, final=final, parts=parts,
                      control_steps=steps, stats=dict(getattr(ctrl, "stats", {})),

@@ -198,7 +198,7 @@ def run_one(sc: IcubScenario, index: int, out: Path, progress: bool = True,
         save(session.learner, run_dir / "model.npz",
              extra={"robot": SERVO_ROBOT, "task_space": "cartesian"})
     final = {k: float(curve[-1][k]) for k in FINAL}
-    result = {"seed": seed, "final": final, "ticks": session.ticks,
+    result = {"seed": seed, "index": index, "final": final, "ticks": session.ticks,
               "seconds": time.perf_counter() - t0,
               "ticks_per_s": session.ticks / (time.perf_counter() - t0)}
     _write_json(run_dir / "result.json", result)
@@ -222,7 +222,8 @@ def _run_here(sc: IcubScenario, progress: bool, index: int, out: str, queue: Any
 
 def summarize(name: str, results: list[dict[str, Any]]) -> dict[str, Any]:
     """summary.json: per run seed + final metrics; median, q25, q75, min, max over runs."""
-    runs = [{"seed": r["seed"], "final": r["final"]} for r in results]
+    runs = [{"seed": r["seed"], **({"index": r["index"]} if "index" in r else {}),
+             "final": r["final"]} for r in results]
     out: dict[str, Any] = {"scenario": name, "runs": runs}
     for stat, fn in (("median", np.median), ("q25", lambda a: np.percentile(a, 25)),
                      ("q75", lambda a: np.percentile(a, 75)), ("min", np.min),
@@ -281,7 +282,8 @@ def run(scenario: str | Path | dict[str, Any], out_dir: str | Path,
             {k: v for k, v in resolved.items() if k != "runs"}))
     else:
         refuse_unknown_runs(out)
-    finished = {i: r for i, r in done.items() if i < sc.runs}
+    # (a result.json written before runs recorded their index gets it from its folder)
+    finished = {i: {**r, "index": i} for i, r in done.items() if i < sc.runs}
     atomic_write_bytes(previous, yaml.safe_dump(resolved, sort_keys=False).encode())
     if progress:
         notice = compile_notice(sc.learner.name)
@@ -309,9 +311,11 @@ def _summarize_into(out: Path, name: str, results: list[dict[str, Any]]) -> dict
     summary = summarize(name, results)
     _write_json(out / "summary.json", summary)
     from kinlearn.experiment.report import make_figures as report_figures
+    from kinlearn.experiment.results import summarized_runs
     from kinlearn.icub.figures import make_figures
 
-    make_figures(out)          # asterisk and curve of run 0 (thesis Fig. 9.5, 9.6)
+    covered = summarized_runs(summary)   # the first summarized run, never an unfinished one
+    make_figures(out, covered[0] if covered else 0)   # its asterisk and curve (Fig. 9.5, 9.6)
     try:                       # the final box plots and mean curves, as every results folder
         report_figures(out)
     except Exception as exc:  # noqa: BLE001 - figures must not lose the numbers

@@ -65,8 +65,8 @@ def make_figures(out: Path, run: int = 0) -> list[Path]:
     import yaml
 
     run_dir = Path(out) / "runs" / f"{run:03d}"
-    if not (run_dir / "curve.csv").is_file():
-        return []
+    if not (run_dir / "curve.csv").is_file() or not (run_dir / "result.json").is_file():
+        return []   # no run, or one that did not finish (interrupted): nothing to draw
     # a folder written before the DESIGN.md sections (perception.mode) draws the same
     sc = upgrade(yaml.safe_load((Path(out) / "scenario.yaml").read_text()))
     seen = sc["task_space"]["perception"]

@@ -67,7 +67,8 @@ def check(data: dict[str, Any], source: str) -> None:
             if isinstance(value, dict):
                 inner = [k for k in value if f"{section}.{k}" in RENAMED]
                 if inner:   # name the renamed key the section holds
-                    raise renamed_key_error(f"{section}.{inner[0]}", source, source, value)
+                    raise renamed_key_error(f"{section}.{inner[0]}", source, source,
+                                            value[inner[0]])
             raise renamed_key_error(section, source, source, value)
         if isinstance(value, dict):
             for key in value:
@@ -80,6 +81,11 @@ def check_overrides(overrides: dict[str, Any]) -> None:
     for key, value in overrides.items():
         if new_key(key) is not None:
             raise renamed_key_error(key, f"--set {key}", "<command line>", value)
+        if isinstance(value, dict):   # a whole section: --set 'plant={control_dt: 0.04}'
+            for inner, v in value.items():
+                dotted = f"{key}.{inner}"
+                if new_key(dotted) is not None:
+                    raise renamed_key_error(dotted, f"--set {key}", "<command line>", v)
 
 
 def upgrade(data: dict[str, Any]) -> dict[str, Any]:
