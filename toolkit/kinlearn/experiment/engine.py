@@ -38,6 +38,9 @@ class RunResult:
         parts: the run's pieces (the learner is ``parts.source.learner`` for learned sources).
         control_steps: control ticks simulated: training, test and reset ticks and the last
             one, as the Drake diagram counts them (:func:`kinlearn.diagrams.ticks_of`).
+        stats: the training controller's counters (e.g. the QP's solves); when the test
+            phases have their own controller (``protocol.test_secondary_gain`` set, or
+            ``protocol.explore`` > 0) its steps are not counted.
         tasks: the last test phase per task, in the test set's order: ``{gr, pe, ae_deg,
             steps}`` each (``final`` holds their means).
     """
