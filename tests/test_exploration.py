@@ -91,6 +91,16 @@ def test_a_model_trained_with_noise_tests_the_same_without_training(tmp_path):
         assert again.final[key] == trained.final[key], key
 
 
+@pytest.mark.parametrize("extra", [{"controller.kind": "qp"}, {"plant.kind": "physics"}])
+def test_both_engines_explore_alike_with_the_qp_and_the_physics_plant(extra):
+    sc = load_scenario("arm7-cartesian-linear", {
+        "protocol.train_steps": 160, "protocol.test_every": 80, "protocol.test_tasks": 3,
+        "protocol.explore": 0.2, **extra})
+    a, b = run_direct(sc, seed=3), run_drake(sc, seed=3)
+    assert a.curve == b.curve and a.tasks == b.tasks
+    assert a.control_steps == b.control_steps
+
+
 def test_without_training_the_noise_changes_nothing():
     """With train_steps 0 the run is one test phase: explore must not touch it."""
     base = {"protocol.train_steps": 0}
