@@ -25,6 +25,7 @@ OUT = HERE.parents[1] / "figures" / "rbfn_explore_first20k.png"
 
 
 def main(data: Path = DATA, out: Path = OUT) -> Path:
+    """Draw the figure from ``data`` into ``out``; return ``out``."""
     curves = json.loads(data.read_text())["curves"]
     fig, (ax_gr, ax_ae) = plt.subplots(1, 2, figsize=(10, 3.8))
     for label, c in curves.items():

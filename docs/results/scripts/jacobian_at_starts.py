@@ -18,13 +18,13 @@ import glob
 import sys
 
 import numpy as np
-
 from kinlearn.experiment.setup import parts_of
 from kinlearn.learning import load
 from kinlearn.scenario import load_scenario
 
 
 def measure(scenario: str, folder: str, seed: int = 0) -> dict[str, float]:
+    """The medians above for the saved models of ``folder`` (random directions from ``seed``)."""
     parts = parts_of(load_scenario(scenario), 0)
     rng = np.random.default_rng(seed)
     per_model = []
