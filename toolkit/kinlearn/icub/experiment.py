@@ -251,8 +251,7 @@ def run(scenario: str | Path | dict[str, Any], out_dir: str | Path,
 
     Raises:
         ConfigError: ``out_dir`` holds finished runs of a different or an unknown scenario
-            (no ``scenario.yaml``); ``backend`` is
-            neither ``local`` nor ``ray``.
+            (no ``scenario.yaml``); ``backend`` is neither ``local`` nor ``ray``.
         KeyboardInterrupt: (also on SIGTERM) after the summary and figures of the runs finished
             so far are written.
     """
@@ -311,11 +310,11 @@ def _summarize_into(out: Path, name: str, results: list[dict[str, Any]]) -> dict
     summary = summarize(name, results)
     _write_json(out / "summary.json", summary)
     from kinlearn.experiment.report import make_figures as report_figures
-    from kinlearn.experiment.results import summarized_runs
     from kinlearn.icub.figures import make_figures
 
-    covered = summarized_runs(summary)   # the first summarized run, never an unfinished one
-    make_figures(out, covered[0] if covered else 0)   # its asterisk and curve (Fig. 9.5, 9.6)
+    # the asterisk and curve (thesis Fig. 9.5, 9.6) of the first finished run, never of an
+    # unfinished one
+    make_figures(out, results[0].get("index", 0) if results else 0)
     try:                       # the final box plots and mean curves, as every results folder
         report_figures(out)
     except Exception as exc:  # noqa: BLE001 - figures must not lose the numbers

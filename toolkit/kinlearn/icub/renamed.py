@@ -20,6 +20,10 @@ RENAMED = {"servo.arm_center_gain": "controller.secondary_gain", "scene.control_
            "perception.mode": "task_space.perception"}
 """Old dotted key -> new dotted key, for the keys whose own name changed."""
 
+_OLD_NAME_IN_NEW_SECTION = {f"{SECTIONS[o.partition('.')[0]]}.{o.partition('.')[2]}": n
+                            for o, n in RENAMED.items()}
+"""``plant.control_dt`` -> ``plant.dt`` and the like: a key's old name under its new section."""
+
 
 def new_key(old: str) -> str | None:
     """The new name of an old dotted key (a section or a key in one), else None.
@@ -32,10 +36,8 @@ def new_key(old: str) -> str | None:
     if section in SECTIONS:
         renamed = RENAMED.get(f"{section}.{key}", f"{SECTIONS[section]}.{key}")
         return ".".join(p for p in (renamed if key else SECTIONS[section], tail) if p)
-    for was, now in RENAMED.items():   # a new section with a key's old name
-        if f"{SECTIONS[was.partition('.')[0]]}.{was.partition('.')[2]}" == f"{section}.{key}":
-            return ".".join(p for p in (now, tail) if p)
-    return None
+    now = _OLD_NAME_IN_NEW_SECTION.get(f"{section}.{key}")
+    return None if now is None else ".".join(p for p in (now, tail) if p)
 
 
 def _why(old: str) -> str:
