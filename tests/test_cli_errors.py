@@ -329,3 +329,62 @@ def test_learner_set_errors_name_learner_set(capsys):
     assert "--learner-set expects KEY=VALUE, got '=3'" in capsys.readouterr().err
     assert main(["retest", "somewhere", "--learner-set", "k=[1,"]) == 2
     assert "--learner-set value '[1,' is not valid YAML" in capsys.readouterr().err
+
+
+def test_validate_checks_a_header_without_robot_against_the_robots_spec(tmp_path, capsys):
+    from kinlearn.learning import save
+    from kinlearn.robots import load_robot
+
+    model = tmp_path / "panda.npz"   # 7 joints and 3 task rows like arm7; no robot in its header
+    save(create("linear", load_robot("panda").spec(n_task=3, seed=0)), model)
+    assert main(["validate", str(model), "--robot", "arm7", "--samples", "5"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"kinlearn: error: {model}: a model learned for the joint limits ")
+    assert "(its header's spec); robot 'arm7' has" in err
+    assert main(["validate", str(model), "--robot", "planar2", "--samples", "5"]) == 2
+    assert "model has 7 joints, robot 'planar2' 2" in capsys.readouterr().err
+    assert main(["validate", str(model), "--robot", "panda", "--samples", "5"]) == 0
+
+
+def test_validate_names_the_option_that_disagrees_with_the_header(two_runs, capsys):
+    model = two_runs / "runs" / "000" / "model.npz"
+    assert main(["validate", str(model), "--task-space", "polar"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("kinlearn: error: --task-space 'polar': expected one of cartesian, "
+                          "egocentric"), err
+    assert main(["validate", str(model), "--task-space", "egocentric"]) == 2
+    err = capsys.readouterr().err
+    assert "learned for task_space 'cartesian', not 'egocentric'; --task-space must agree with " \
+           "the model's header" in err
+    assert main(["validate", str(model), "--robot", "panda"]) == 2
+    assert "--robot must agree with the model's header" in capsys.readouterr().err
+
+
+def test_validate_help_says_the_options_must_agree_with_the_header(capsys):
+    with pytest.raises(SystemExit):
+        main(["validate", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "--robot must agree with it" in text and "override" not in text
+    assert "where the header names one, it must agree with it" in text
+
+
+def test_demo_help_says_what_the_demo_runs(capsys):
+    from kinlearn.experiment.demo import DEMO_SCENARIOS, DEMO_SETTINGS
+
+    with pytest.raises(SystemExit):
+        main(["demo", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert f"--runs RUNS independent runs (default: {DEMO_SETTINGS['runs']}, the demo's)" in text
+    assert f"{DEMO_SETTINGS['protocol.train_steps']:,} training steps" in text
+    assert f"a test every {DEMO_SETTINGS['protocol.test_every']:,}" in text
+    assert all(name in text for name in DEMO_SCENARIOS)
+    assert "(default: the scenario's)" not in text.split("--seed")[0]
+
+
+def test_bench_icub_modes_are_checked_by_option_before_any_timing(capsys):
+    assert main(["bench", "icub", "--modes", "ideal,foo"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("kinlearn: error: --modes 'ideal,foo': 'foo' is not a perception "
+                          "mode; expected comma-separated perception modes out of ideal, stereo, "
+                          "pointcloud"), err
+    assert "task_space.perception" not in err and "--set" not in err

@@ -79,3 +79,42 @@ def test_a_malformed_summary_is_a_clear_error_in_compare_and_retest(folders, tmp
     if text != '{"runs": [{"seed": 0}]}':  # retest needs only the summary's run indices
         with pytest.raises(ConfigError, match="summary"):
             retest(bad, [424242])
+
+
+def _variant(folder, tmp_path, name, edit):
+    """A copy of ``folder`` whose scenario.yaml ``edit`` changed (its runs kept as they are)."""
+    import shutil
+
+    import yaml
+
+    out = tmp_path / name
+    shutil.copytree(folder, out)
+    data = yaml.safe_load((out / "scenario.yaml").read_text())
+    edit(data)
+    (out / "scenario.yaml").write_text(yaml.safe_dump(data, sort_keys=False))
+    return out
+
+
+def test_folders_of_other_task_spaces_or_robots_get_a_note(folders, tmp_path, capsys):
+    lin, ana = folders
+    ego = _variant(ana, tmp_path, "ego", lambda d: d["task_space"].update(kind="egocentric"))
+    panda = _variant(ana, tmp_path, "panda", lambda d: d["robot"].update(name="panda"))
+    assert main(["compare", str(lin), str(ego), str(panda)]) == 0
+    text = capsys.readouterr().out
+    assert "note: the robots or task spaces differ" in text
+    report = compare([lin, ego, panda])
+    assert report["setup_differences"] == [
+        "ego: task space egocentric, viewpoint [-0.15, 0.1, 0.0] (reference linear: cartesian)",
+        "panda: robot panda (reference linear: arm7)"]
+    assert compare([lin, ana])["setup_differences"] == []
+
+
+def test_folders_of_different_experiments_are_refused(folders, tmp_path, capsys):
+    lin, ana = folders
+    icub = _variant(ana, tmp_path, "icub", lambda d: d.update(experiment="icub-visual-servoing"))
+    with pytest.raises(ConfigError, match=r"icub: results of 'icub-visual-servoing', but .*linear "
+                                          r"holds 'the arm protocol'; compare pairs folders of "
+                                          "one experiment"):
+        compare([lin, icub])
+    assert main(["compare", str(icub), str(lin)]) == 2
+    assert "compare pairs folders of one experiment" in capsys.readouterr().err

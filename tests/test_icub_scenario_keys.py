@@ -239,3 +239,16 @@ def test_every_set_in_the_icub_docs_and_scenarios_names_a_current_key():
         for part in key.split("."):
             assert isinstance(node, dict) and part in node, f"--set {key} in the docs"
             node = node[part]
+
+
+def test_zero_training_steps_are_refused_with_the_reason():
+    with pytest.raises(ConfigError, match=r"protocol.train_steps must be positive, got 0; the "
+                                          "iCub experiment has no test-only mode") as info:
+        load_icub_scenario(ANALYTIC, {"protocol.train_steps": 0})
+    assert "--set protocol.train_steps=1" in str(info.value)
+
+
+@pytest.mark.parametrize("typo", ["protocol.tset_every", "asterisk.radiu", "plant.kpp"])
+def test_a_misspelt_key_is_named_before_another_keys_bad_value(typo):
+    with pytest.raises(ConfigError, match=f"unknown key '{typo}'"):
+        load_icub_scenario(ANALYTIC, {"protocol.train_steps": 0, "runs": 0, typo: 5})

@@ -470,3 +470,75 @@ def test_a_text_file_and_a_missing_state_array_get_plain_messages(tmp_path):
     np.savez(path, **data)
     with pytest.raises(ModelFileError, match="state of plugin 'linear' lacks the array 'beta'"):
         load(path)
+
+
+# --- the plugin-author API's edges: errors under KinlearnError (and still ValueError) ---------
+
+def test_wrong_sizes_in_samples_and_jacobian_queries_are_kinlearn_errors():
+    from kinlearn.errors import ShapeError
+
+    learner = create("linear", SPEC)
+    with pytest.raises(SampleError, match="q and dq differ in length: 3 vs 2") as info:
+        Sample(np.zeros(3), np.zeros(2), np.zeros(2), np.zeros(2))
+    assert isinstance(info.value, KinlearnError) and isinstance(info.value, ValueError)
+    with pytest.raises(SampleError, match="x and dx differ in length"):
+        Sample(np.zeros(3), np.zeros(3), np.zeros(2), np.zeros(1))
+    with pytest.raises(ShapeError, match="q has 2 entries, expected 3") as info:
+        learner.jacobian(np.zeros(2))
+    assert isinstance(info.value, KinlearnError) and isinstance(info.value, ValueError)
+
+
+def test_regressor_spec_checks_raise_kinlearn_errors():
+    from kinlearn.errors import ShapeError
+    from kinlearn.learning import RegressionSpec
+
+    spec = RegressionSpec(2, 1)
+    with pytest.raises(ShapeError, match="x has 3 entries, expected n_in = 2"):
+        spec.check_input(np.zeros(3))
+    with pytest.raises(ShapeError, match="y has 2 entries"):
+        spec.check_sample(np.zeros(2), np.zeros(2))
+    with pytest.raises(SampleError, match="non-finite sample rejected"):
+        spec.check_sample(np.array([np.nan, 0.0]), np.zeros(1))
+    with pytest.raises(ShapeError, match="X has shape"):
+        spec.check_batch(np.zeros((4, 3)), np.zeros((4, 1)))
+    with pytest.raises(SampleError, match="row 1"):
+        spec.check_batch(np.array([[0.0, 0.0], [np.inf, 0.0]]), np.zeros((2, 1)))
+
+
+def test_a_jacobian_query_far_outside_the_limits_or_not_finite_is_refused():
+    from kinlearn.errors import NotWithinLimitsError
+
+    learner = _trained()   # limits [-1, 1] per joint: one range is 2 rad
+    calls = []
+    real = learner.impl.jacobian
+    learner.impl.jacobian = lambda q: calls.append(q) or real(q)
+    for q in ([0.0, 3.0, 0.0], [-3.0, 0.0, 0.0], [0.0, 0.0, 2.9]):   # within one range: answered
+        assert learner.jacobian(np.array(q)).shape == (2, 3)
+    for q, joint, value in (([0.0, 3.01, 0.0], "q[1]", "3.01"), ([0.0, 0.0, -40.0], "q[2]", "-40"),
+                            ([np.nan, 0.0, 0.0], "q[0]", "nan"), ([0.0, np.inf, 0.0], "q[1]", "inf")):
+        with pytest.raises(NotWithinLimitsError) as info:
+            learner.jacobian(np.array(q))
+        msg = str(info.value)
+        assert f"joint '{joint}' = {value} rad is outside its limits [-1, 1]" in msg, msg
+        assert "learner 'linear'" in msg and "one joint range" in msg
+        assert isinstance(info.value, ValueError) and info.value.joint == joint
+    assert len(calls) == 3   # the refused queries never reached the plugin
+
+
+@pytest.mark.parametrize("name", ["", " ", "my learner", "-x", "a=b", "rbfn\n", "analytic", None])
+def test_a_plugin_name_that_is_no_entry_point_name_is_refused_at_construction(name):
+    from kinlearn.learners.linear import LinearJacobian, LinearParams
+    from kinlearn.learning import LearnerPlugin
+
+    with pytest.raises(PluginLoadError, match="LearnerPlugin name = ") as info:
+        LearnerPlugin(name=name, summary="s", params=LinearParams, create=LinearJacobian)
+    assert repr(name) in str(info.value)
+
+
+@pytest.mark.parametrize("name", ["tiles", "my-learner", "x.y_2", "XCSF2"])
+def test_entry_point_style_plugin_names_are_accepted(name):
+    from kinlearn.learners.linear import LinearJacobian, LinearParams
+    from kinlearn.learning import LearnerPlugin
+
+    assert LearnerPlugin(name=name, summary="s", params=LinearParams, create=LinearJacobian).name \
+        == name

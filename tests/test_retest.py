@@ -259,3 +259,87 @@ def test_init_from_a_model_of_another_robots_joint_limits_is_refused(tmp_path):
     with pytest.raises(ConfigError, match="panda.npz: a model learned for the joint limits .*"
                                           "the scenario's robot 'arm7' has"):
         run_direct(sc, 0)
+
+
+ARM7_JOINTS = ["shoulder_flexion", "shoulder_abduction", "shoulder_rotation", "elbow_flexion",
+               "forearm_pronation", "wrist_abduction", "wrist_flexion"]
+
+
+def _own_urdf_scenario(folder: Path) -> Path:
+    """A scenario beside a URDF of its own (a copy of arm7's), named relatively."""
+    import shutil
+
+    from kinlearn.robots import load_robot
+
+    folder.mkdir()
+    shutil.copy(load_robot("arm7").urdf, folder / "mine.urdf")
+    path = folder / "own.yaml"
+    path.write_text(f"robot: {{urdf: mine.urdf, joints: {ARM7_JOINTS}, ee_frame: hand_tip}}\n"
+                    "learner: {name: linear}\n")
+    return path
+
+
+def test_a_results_folder_of_a_relative_urdf_is_retested_from_anywhere(tmp_path, monkeypatch):
+    import yaml
+
+    path = _own_urdf_scenario(tmp_path / "exp")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)        # the URDF is found beside the scenario file
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--runs", "1", "--out", str(out), *FAST]) == 0
+    robot = yaml.safe_load((out / "scenario.yaml").read_text())["robot"]
+    assert robot["urdf"] == str((tmp_path / "exp" / "mine.urdf").resolve())
+    assert robot["name"] is None        # not the misleading default 'arm7'
+    monkeypatch.chdir(tmp_path)         # elsewhere again: the folder still names its URDF
+    assert len(retest(out)["rows"]) == 1
+
+
+def test_retest_errors_do_not_blame_set_overrides_that_were_not_given(tmp_path, monkeypatch):
+    path = _own_urdf_scenario(tmp_path / "exp")
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--runs", "1", "--out", str(out), *FAST]) == 0
+    (tmp_path / "exp" / "mine.urdf").unlink()   # the URDF the folder names is gone
+    with pytest.raises(ConfigError) as info:
+        retest(out)
+    msg = str(info.value)
+    assert msg.startswith(f"{out / 'scenario.yaml'}: robot.urdf = ") and "no such URDF" in msg
+    assert "--set" not in msg
+
+
+def test_retest_refuses_runs_and_seed_and_says_why(linear_results):
+    for key, why in (("runs", "use --run to choose them"),
+                     ("seed", "each saved model keeps the seed it was learned with")):
+        with pytest.raises(ConfigError, match=f"--set {key}: kinlearn retest fixes it .*{why}"):
+            retest(linear_results, overrides={key: 5})
+    with pytest.raises(ConfigError, match="--set protocol: kinlearn retest fixes it"):
+        retest(linear_results, overrides={"protocol": {"test_seed": 5}})
+    with pytest.raises(ConfigError, match="--set learner: kinlearn retest fixes it"):
+        retest(linear_results, overrides={"learner": {"name": "rbfn"}})
+
+
+def test_per_task_without_json_is_an_error_naming_both_options(linear_results, capsys):
+    assert main(["retest", str(linear_results), "--per-task", "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("kinlearn: error: --per-task adds each test task's metrics to the "
+                          "--json file; give --json PATH with it"), err
+
+
+def test_the_results_folder_names_the_qp_solver_and_old_folders_with_null_still_load(
+        linear_results, tmp_path, capsys):
+    import shutil
+
+    import yaml
+
+    text = (linear_results / "scenario.yaml").read_text()
+    data = yaml.safe_load(text)
+    assert data["controller"]["kind"] == "svd" and data["controller"]["solver"] == "box"
+    old = tmp_path / "old"
+    shutil.copytree(linear_results, old)
+    (old / "scenario.yaml").write_text(text.replace("solver: box", "solver: null"))
+    assert len(retest(old)["rows"]) == 2
+    results = [old / "runs" / f"{i:03d}" / "result.json" for i in range(2)]
+    before = [r.stat().st_mtime_ns for r in results]
+    assert main(["run", "arm7-cartesian-linear", "--runs", "2", "--out", str(old), *FAST]) == 0
+    assert [r.stat().st_mtime_ns for r in results] == before   # the same experiment: kept
+    assert "different scenario" not in capsys.readouterr().err

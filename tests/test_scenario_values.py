@@ -366,3 +366,71 @@ def test_a_catalog_chain_and_its_model_header_must_agree(tmp_path):
 
     six = catalog_chain("panda", [f"panda_joint{i}" for i in range(1, 7)])
     assert six.locked["panda_joint7"] == load_robot("panda").default[6]
+
+
+def test_nan_and_inf_written_as_text_are_told_to_be_finite_numbers(capsys):
+    for value in ("nan", "inf", "-inf", "NaN"):
+        assert main(["run", "arm7-cartesian-linear", "--set", f"plant.dt={value}",
+                     "--no-progress"]) == 2
+        err = capsys.readouterr().err
+        assert f"plant.dt = '{value}' has the wrong type; expected float (a finite number is " \
+               "required)" in err, err
+        assert "exponent" not in err and "decimal point" not in err
+    with pytest.raises(ConfigError, match=r"train_steps = 'inf' .*a finite whole number"):
+        load_scenario("arm7-cartesian-linear", {"protocol.train_steps": "inf"})
+
+
+def _urdf_scenario(folder: Path, urdf: str) -> Path:
+    planar = load_robot("planar2")
+    return _write(folder, {"robot.urdf": urdf, "robot.joints": list(planar.joints),
+                           "robot.ee_frame": "tip"}, "own.yaml")
+
+
+def test_a_relative_urdf_is_looked_up_beside_the_scenario_and_held_absolute(tmp_path,
+                                                                           monkeypatch):
+    import shutil
+
+    exp, elsewhere = tmp_path / "exp", tmp_path / "elsewhere"
+    exp.mkdir()
+    elsewhere.mkdir()
+    shutil.copy(load_robot("planar2").urdf, exp / "mine.urdf")
+    path = _urdf_scenario(exp, "mine.urdf")
+    monkeypatch.chdir(elsewhere)
+    sc = load_scenario(str(path))
+    assert sc.robot.urdf == str((exp / "mine.urdf").resolve())
+    assert sc.robot.name is None   # the URDF is the robot: no catalog name to mislead
+    data = yaml.safe_load(dump_scenario(sc))
+    assert data["robot"]["urdf"] == str((exp / "mine.urdf").resolve())
+    assert data["robot"]["name"] is None
+    assert scenario_from_dict(data).robot.urdf == sc.robot.urdf   # the resolved file reloads
+    # then the current directory (as before), held absolute as well
+    shutil.copy(load_robot("planar2").urdf, elsewhere / "here.urdf")
+    sc = load_scenario(str(_urdf_scenario(exp, "here.urdf")))
+    assert sc.robot.urdf == str((elsewhere / "here.urdf").resolve())
+    # a --set path is relative to the current directory only
+    with pytest.raises(ConfigError, match=r"robot.urdf = 'mine.urdf': no such URDF file \(a "
+                                          r"relative path .* beside it, then in the current "
+                                          "directory"):
+        load_scenario(str(path), {"robot.urdf": "mine.urdf"})
+
+
+def test_a_null_robot_name_needs_a_urdf(tmp_path):
+    msg, exc, _ = _error(tmp_path, {"robot.name": None})
+    assert "robot.name = null needs robot.urdf" in msg and exc.field == "robot.name"
+
+
+def test_an_unknown_learner_names_the_file_or_the_set_option(tmp_path, capsys):
+    path = _write(tmp_path, {"learner.name": "rbfm", "name": "unklearner"})
+    out = ["--out", str(tmp_path / "out"), "--no-progress"]
+    assert main(["run", str(path), *out]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"kinlearn: error: {path}: learner.name = 'rbfm': unknown learner "
+                          "'rbfm'; did you mean 'rbfn'?"), err
+    assert main(["run", "arm7-cartesian-linear", "--set", "learner.name=rbfm",
+                 "--set", "learner.params={}", *out]) == 2
+    assert capsys.readouterr().err.startswith(
+        "kinlearn: error: --set learner.name = 'rbfm': unknown learner 'rbfm'")
+    assert main(["run", "arm7-cartesian-linear", "--set", "learner={name: rbfm}", *out]) == 2
+    assert capsys.readouterr().err.startswith(
+        "kinlearn: error: --set learner: learner.name = 'rbfm': unknown learner")
+    assert not (tmp_path / "out").exists()

@@ -109,34 +109,45 @@ def _cmd_retest(args: argparse.Namespace) -> int:
     from kinlearn.experiment.results import write_json
     from kinlearn.experiment.retest import retest
 
+    if args.per_task and not args.json:
+        raise ConfigError("--per-task adds each test task's metrics to the --json file; give "
+                          "--json PATH with it (the table shows medians only)",
+                          source="<command line>", field="--per-task", value=True,
+                          expected="--per-task together with --json PATH")
     _check_outputs(args)
     report = retest(args.results, args.test_seed or None, runs=args.run,
                     overrides=parse_overrides(args.set),
                     learner_params=parse_overrides(args.learner_set, "--learner-set"),
                     progress=not args.no_progress, per_task=args.per_task)
+    # the files first: a reader of the table that goes away (a broken pipe) cannot cost them
+    if args.json:
+        write_json(Path(args.json), report)
+    figure = None
+    if args.figure:
+        from kinlearn.experiment.retest import plot_retest
+
+        figure = plot_retest(report, args.figure)
     print(f"{'test_seed':>10} {'gr':>7} {'pe':>7} {'ae_deg':>7} {'steps':>7} {'jac_err':>8} "
           f"{'dir_err':>8} {'pe_cart':>7} {'ae_cart':>7}   (medians over the runs)")
     for ts, m in report["median_by_test_seed"].items():
         print(f"{ts:>10} {m['gr']:7.1f} {m['pe']:7.2f} {m['ae_deg']:7.2f} {m['steps']:7.2f} "
               f"{m['jac_err']:8.4f} {m['dir_err_deg']:8.2f} {m['pe_cart']:7.2f} {m['ae_cart_deg']:7.2f}")
-    if args.json:
-        write_json(Path(args.json), report)
-    if args.figure:
-        from kinlearn.experiment.retest import plot_retest
-
-        print(f"figure: {plot_retest(report, args.figure)}")
+    if figure is not None:
+        print(f"figure: {figure}")
     return 0
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from kinlearn.experiment.runner import run_command
 
+    _check_outputs(args)
     return run_command(args)
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
-    from kinlearn.experiment.runner import demo_command
+    from kinlearn.experiment.demo import demo_command
 
+    _check_outputs(args)
     return demo_command(args)
 
 
@@ -152,11 +163,13 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
     _check_outputs(args)
     report = compare(args.results, args.label or None)
-    print(table(report))
+    # the files first: a reader of the table that goes away (a broken pipe) cannot cost them
     if args.json:
         write_json(Path(args.json), report)
-    if args.figure:
-        print(f"figure: {plot_compare(report, args.figure)}")
+    figure = plot_compare(report, args.figure) if args.figure else None
+    print(table(report))
+    if figure is not None:
+        print(f"figure: {figure}")
     return 0
 
 
@@ -182,13 +195,19 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
 
 def _check_outputs(args: argparse.Namespace) -> None:
-    """Refuse an output option (--json, --figure) that names a folder, before any work."""
+    """Refuse, before any work, an output option that cannot be written.
+
+    --json or --figure naming a folder or a place where no file can be created; --out naming
+    no folder this process can create or write in.
+    """
+    from kinlearn.output_paths import check_output_file, check_output_folder
+
     for name in _OUTPUTS:
         value = getattr(args, name, None)
-        if value and Path(value).is_dir():
-            raise ConfigError(f"--{name} {value}: is a folder; expected the path of a file to "
-                              "write", source="<command line>", field=f"--{name}", value=value,
-                              expected="a file path")
+        if value:
+            check_output_file(f"--{name}", value)
+    if getattr(args, "out", None):
+        check_output_folder("--out", args.out)
 
 
 def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> None:
@@ -200,11 +219,12 @@ def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> None:
         print("  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip())
 
 
-def _add_run_options(p: argparse.ArgumentParser, out_default: str) -> None:
-    p.add_argument("--runs", type=_count, help="independent runs (default: the scenario's)")
+def _add_run_options(p: argparse.ArgumentParser, out_help: str,
+                     runs_default: str = "the scenario's") -> None:
+    p.add_argument("--runs", type=_count, help=f"independent runs (default: {runs_default})")
     p.add_argument("--seed", type=_seed, help="base seed, run i uses seed + i (default: the "
                                               "scenario's)")
-    p.add_argument("--out", help=f"results folder (default: {out_default})")
+    p.add_argument("--out", help=out_help)
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scenario field, e.g. --set protocol.train_steps=20000 "
                         "(quote values with spaces: --set 'learner.params={grid: 5}')")
@@ -228,12 +248,16 @@ def build_parser() -> argparse.ArgumentParser:
                        formatter_class=_Formatter)
     p.add_argument("scenario", help="a scenario YAML path or the name of a shipped scenario "
                                     "(`kinlearn scenarios` lists them)")
-    _add_run_options(p, "results/<scenario name>")
+    _add_run_options(p, "results folder (default: results/<scenario name>)")
     p.set_defaults(func=_cmd_run)
 
+    from kinlearn.experiment.demo import DEMO_SETTINGS, describe
+
     p = sub.add_parser("demo", help="short versions of the arm7 scenarios and a results table",
-                       formatter_class=_Formatter)
-    _add_run_options(p, "results/demo/<scenario name>")
+                       description=describe(), formatter_class=_Formatter)
+    _add_run_options(p, "folder of the scenarios' results folders, one per scenario "
+                        "(default: results/demo)",
+                     runs_default=f"{DEMO_SETTINGS['runs']}, the demo's")
     p.set_defaults(func=_cmd_demo)
 
     sub.add_parser("learners", help="installed learner plugins").set_defaults(func=_cmd_learners)
@@ -243,8 +267,13 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("validate", help="a saved model's Jacobian against Pinocchio",
                        formatter_class=_Formatter)
     p.add_argument("model", help="model .npz file")
-    p.add_argument("--robot", help="robot name (default: from the model's header)")
-    p.add_argument("--task-space", help="cartesian | egocentric (default: from the header)")
+    p.add_argument("--robot", help="robot name, for a model whose header names none (its joint "
+                                   "count and limits must be the robot's); where the header "
+                                   "names one, --robot must agree with it (default: the "
+                                   "header's)")
+    p.add_argument("--task-space", help="cartesian | egocentric; where the header names one, it "
+                                        "must agree with it (default: the header's, else "
+                                        "cartesian)")
     p.add_argument("--samples", type=_count, default=1000,
                    help="random test postures, uniform in the joint box shrunk by 10 %% per side")
     p.add_argument("--seed", type=_seed, default=0, help="seed of the test postures")

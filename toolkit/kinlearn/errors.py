@@ -45,6 +45,14 @@ class SampleError(KinlearnError, ValueError):
     """A sample was refused before it reached a model (which is left unchanged)."""
 
 
+class ShapeError(KinlearnError, ValueError):
+    """An array handed to the plugin API has another size than the spec asks for.
+
+    For instance the ``q`` of a Jacobian query with another number of entries than the
+    learner's joints. A ``ValueError``, so that ``except ValueError`` keeps catching it.
+    """
+
+
 class ModelFileError(KinlearnError, ValueError):
     """A saved model file is corrupt, truncated or not a kinlearn model."""
 
@@ -57,11 +65,14 @@ class NotWithinLimitsError(KinlearnError, ValueError):
         value: offending value [rad].
         lower: lower limit [rad].
         upper: upper limit [rad].
+        note: optional: why this configuration is refused where it is (appended in brackets).
     """
 
-    def __init__(self, joint: str, value: float, lower: float, upper: float) -> None:
+    def __init__(self, joint: str, value: float, lower: float, upper: float,
+                 note: str = "") -> None:
         super().__init__(
             f"joint {joint!r} = {value:.6g} rad is outside its limits [{lower:.6g}, {upper:.6g}]"
+            + (f" ({note})" if note else "")
         )
         self.joint = joint
         self.value = value

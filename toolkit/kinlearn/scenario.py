@@ -28,15 +28,20 @@ class RobotConfig:
     """The robot: a catalog name, or a URDF with its chain.
 
     Attributes:
-        name: catalog name (``kinlearn robots``), e.g. ``arm7``.
-        urdf: path of a URDF of your own (then ``joints`` and ``ee_frame`` are required).
+        name: catalog name (``kinlearn robots``), e.g. ``arm7``; not used with ``urdf``, and
+            then null in the resolved scenario (``OUT/scenario.yaml``).
+        urdf: path of a URDF of your own (then ``joints`` and ``ee_frame`` are required). A
+            relative path written in a scenario file is looked up in that file's folder first,
+            then in the current directory; one given with ``--set`` (or to
+            :func:`scenario_from_dict`) is relative to the current directory.
+            :func:`load_scenario` makes it absolute.
         joints: chain joints of that URDF, in order; with a catalog robot: another chain of
             its URDF (default: the catalog's).
         ee_frame: end-effector frame of that URDF; with a catalog robot: another end effector
             (default: the catalog's).
     """
 
-    name: str = "arm7"
+    name: str | None = "arm7"
     urdf: str | None = None
     joints: list[str] | None = None
     ee_frame: str | None = None
@@ -264,7 +269,10 @@ def _build(cls: type, data: Any, *, source: str, prefix: str) -> Any:
             tname = tname or str(tp).replace("typing.", "")
             hint = ""
             number = _as_number(value)
-            if number is not None:
+            if number is not None and not math.isfinite(number):
+                what = "whole number" if tname == "int" else "number"
+                hint = f" (a finite {what} is required)"
+            elif number is not None:
                 spelled = (f"the digits, {int(number)}" if tname == "int" and number.is_integer()
                            else f"a decimal point and a signed exponent, {number:.6e}")
                 hint = f" (YAML reads {value!r} as text: write {spelled})"
@@ -351,13 +359,21 @@ def read_yaml(path: Path) -> dict[str, Any]:
     return data
 
 
-def load_scenario(name_or_path: str, overrides: dict[str, Any] | None = None) -> Scenario:
+def load_scenario(name_or_path: str, overrides: dict[str, Any] | None = None, *,
+                  fixed: dict[str, Any] | None = None) -> Scenario:
     """Read a scenario, apply ``overrides`` (dotted keys), and check every key, type and value.
 
-    A relative ``learner.init_from`` written in the file is looked up in the file's folder
-    first, then in the current directory; one given in ``overrides`` is relative to the
-    current directory. Either way the scenario holds it as an absolute path. The model it names
-    must exist and agree with the scenario.
+    A relative ``learner.init_from`` or ``robot.urdf`` written in the file is looked up in the
+    file's folder first, then in the current directory; one given in ``overrides`` is relative
+    to the current directory. Either way the scenario holds it as an absolute path, so that a
+    results folder's scenario.yaml names the same file from anywhere. The model it names must
+    exist and agree with the scenario.
+
+    Args:
+        name_or_path: a scenario file, or the name of a shipped scenario.
+        overrides: the user's ``--set`` values; the messages then say "with --set overrides".
+        fixed: dotted values the caller sets itself (``kinlearn retest``: the saved model, no
+            training), applied last; the messages do not blame ``--set`` for them.
 
     Raises:
         ConfigError: naming the file, the dotted key, the value and what was expected.
@@ -365,43 +381,71 @@ def load_scenario(name_or_path: str, overrides: dict[str, Any] | None = None) ->
     path = find_scenario(name_or_path)
     data = read_yaml(path)
     data.setdefault("name", path.stem)
-    _resolve_init_from(data, path)
+    for section, key in _FILE_PATHS:
+        _resolve_beside(data, path, section, key)
     source = str(path)
     for key, value in (overrides or {}).items():
         _set_dotted(data, key, value)
         source = f"{path} (with --set overrides)"
+    for key, value in (fixed or {}).items():
+        _set_dotted(data, key, value)
     sc = scenario_from_dict(data, source=source)
     if sc.learner.init_from:
         check_init_from(sc, source=source)   # errors quote the path as written
-        sc = _absolute_init_from(sc)
+    return _absolute_paths(sc)
+
+
+_FILE_PATHS = (("learner", "init_from"), ("robot", "urdf"))
+"""The fields of a scenario that name a file: a relative one is looked up beside the file."""
+
+
+def given_by(overrides: dict[str, Any] | None, key: str) -> str | None:
+    """The ``--set`` key among ``overrides`` that sets the dotted ``key`` (or its section).
+
+    ``"learner.name"`` for ``--set learner.name=x``, ``"learner"`` for ``--set
+    'learner={name: x}'``; None when the value is the scenario file's.
+    """
+    for k, value in (overrides or {}).items():
+        if k == key:
+            return k
+        if key.startswith(k + "."):   # a section: does it hold the key?
+            node: Any = value
+            for part in key[len(k) + 1:].split("."):
+                if not isinstance(node, dict) or part not in node:
+                    break
+                node = node[part]
+            else:
+                return k
+    return None
+
+
+def _absolute_paths(sc: Scenario) -> Scenario:
+    """``learner.init_from`` and ``robot.urdf`` still relative, made absolute.
+
+    Against the current directory, so that a results folder's scenario.yaml names the same
+    files from anywhere.
+    """
+    init, urdf = sc.learner.init_from, sc.robot.urdf
+    if init and not Path(init).is_absolute():
+        sc = dataclasses.replace(sc, learner=dataclasses.replace(
+            sc.learner, init_from=str(Path(init).resolve())))
+    if urdf and not Path(urdf).is_absolute():
+        sc = dataclasses.replace(sc, robot=dataclasses.replace(
+            sc.robot, urdf=str(Path(urdf).resolve())))
     return sc
 
 
-def _absolute_init_from(sc: Scenario) -> Scenario:
-    """A ``learner.init_from`` still relative, made absolute (against the current directory).
+def _resolve_beside(data: dict[str, Any], path: Path, section: str, key: str) -> None:
+    """Resolve a relative file path ``section.key`` of the file against the file's folder.
 
-    So a results folder's scenario.yaml names the same model from anywhere.
+    Only if the file is there; otherwise the path stays relative to the current directory.
     """
-    init = sc.learner.init_from
-    if not init or Path(init).is_absolute():
-        return sc
-    import dataclasses
-
-    learner = dataclasses.replace(sc.learner, init_from=str(Path(init).resolve()))
-    return dataclasses.replace(sc, learner=learner)
-
-
-def _resolve_init_from(data: dict[str, Any], path: Path) -> None:
-    """Resolve a relative ``learner.init_from`` of the file against the file's folder.
-
-    Only if the model is there; otherwise the path stays relative to the current directory.
-    """
-    learner = data.get("learner")
-    init = learner.get("init_from") if isinstance(learner, dict) else None
-    if isinstance(init, str) and init and not Path(init).is_absolute():
-        beside = path.parent / init
+    node = data.get(section)
+    value = node.get(key) if isinstance(node, dict) else None
+    if isinstance(value, str) and value and not Path(value).is_absolute():
+        beside = path.parent / value
         if beside.is_file():
-            learner["init_from"] = str(beside.resolve())
+            node[key] = str(beside.resolve())
 
 
 def scenario_from_dict(data: dict[str, Any], *, source: str = "<dict>") -> Scenario:
@@ -411,6 +455,8 @@ def scenario_from_dict(data: dict[str, Any], *, source: str = "<dict>") -> Scena
         ConfigError: naming ``source``, the dotted key, the value and what was expected.
     """
     sc = _build(Scenario, data, source=source, prefix="")
+    if sc.robot.urdf and sc.robot.name is not None:   # the URDF is the robot, not a catalog name
+        sc = dataclasses.replace(sc, robot=dataclasses.replace(sc.robot, name=None))
     _check_values(sc, source)
     return sc
 
@@ -513,6 +559,11 @@ def _check_robot(sc: Scenario, source: str) -> None:
     r = sc.robot
     if r.urdf is None:
         names = catalog_names()
+        if r.name is None:
+            raise ConfigError(f"{source}: robot.name = null needs robot.urdf (with robot.joints "
+                              f"and robot.ee_frame); expected one of {', '.join(names)}",
+                              source=source, field="robot.name", value=None,
+                              expected=" | ".join(names))
         if r.name not in names:
             close = difflib.get_close_matches(r.name, names, n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
@@ -527,6 +578,13 @@ def _check_robot(sc: Scenario, source: str) -> None:
                 raise ConfigError(f"{source}: robot.urdf = {r.urdf!r} needs robot.{key} (its "
                                   f"chain's {what})", source=source, field=f"robot.{key}",
                                   value=getattr(r, key), expected=what)
+        if not Path(r.urdf).is_file():
+            where = "" if Path(r.urdf).is_absolute() else (
+                " (a relative path written in a scenario file is looked up beside it, then in "
+                f"the current directory {str(Path.cwd())!r})")
+            raise ConfigError(f"{source}: robot.urdf = {r.urdf!r}: no such URDF file{where}",
+                              source=source, field="robot.urdf", value=r.urdf,
+                              expected="an existing URDF file")
     from kinlearn.experiment.setup import robot_of
 
     try:   # the chain exists (URDF file, joints, frames): found now, not inside a run
@@ -601,6 +659,8 @@ def learner_params(sc: Scenario, source: str = "") -> Any:
 def installed_learner(name: str, source: str) -> Any:
     """The installed plugin ``name`` (a ``PluginInfo``), or a ConfigError naming ``learner.name``.
 
+    ``source`` is the file (or ``--set learner.name``, or ``--set <section>``) it came from.
+
     Raises:
         ConfigError: no such plugin, or it failed to load (the message names the installed
             ones and suggests the closest).
@@ -613,7 +673,8 @@ def installed_learner(name: str, source: str) -> Any:
         return catalog.get(name)
     except (UnknownNameError, PluginLoadError) as exc:
         known = ", ".join(["analytic", *sorted(catalog.plugins)])
-        raise ConfigError(f"{source}: learner.name = {name!r}: {exc}", source=source,
+        head = source if source == "--set learner.name" else f"{source}: learner.name"
+        raise ConfigError(f"{head} = {name!r}: {exc}", source=source,
                           field="learner.name", value=name,
                           expected=f"an installed learner ({known})") from None
 

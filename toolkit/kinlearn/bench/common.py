@@ -128,10 +128,14 @@ def save_json(result: dict[str, Any], path: str) -> None:
 
 
 def write_json(result: dict[str, Any], path: str | None) -> None:
-    """Print the result; also write it atomically to ``path`` if given."""
-    print(_json_text(result))
+    """Write the result atomically to ``path`` if given, then print it.
+
+    The file comes first, so that a reader of the printed text that goes away (``| head``, a
+    broken pipe) cannot cost it.
+    """
     if path:
         save_json(result, path)
+    print(_json_text(result))
 
 
 def _cpu_busy_times(text: str) -> dict[int, tuple[int, int]]:

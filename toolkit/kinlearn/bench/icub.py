@@ -22,6 +22,7 @@ import numpy as np
 
 from kinlearn.bench.common import (
     add_quiet,
+    choices_of,
     machine_info,
     memory_info,
     pin_one_core,
@@ -38,7 +39,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenario", default="icub-visual-servoing-analytic",
                         help="an icub-visual-servoing scenario (its learner, plant, controller)")
     parser.add_argument("--modes", default=",".join(MODES),
-                        help="perception modes to time, comma separated")
+                        help=f"perception modes to time, comma separated, out of "
+                             f"{', '.join(MODES)}")
     parser.add_argument("--ticks", type=int, default=200, help="control steps per timing, ideal")
     parser.add_argument("--rendered-ticks", type=int, default=40,
                         help="control steps per timing with rendering")
@@ -175,13 +177,15 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     """Time every requested perception mode; JSON-able result."""
     from kinlearn.icub.config import load_icub_scenario
 
-    pin_one_core()
     if not hasattr(args, "rendered_ticks"):  # via `kinlearn bench diagram --scenario icub-...`
         args = argparse.Namespace(scenario=args.scenario,
                                   repeats=getattr(args, "repeats", None),
                                   quiet=getattr(args, "quiet", False))
+    text = str(_opt(args, "modes", ",".join(MODES)))
+    # checked before any timing; an empty --modes times the renders and the physics only
+    modes = choices_of(text, "--modes", MODES, "perception mode") if text.strip(", ") else []
+    pin_one_core()
     name = _opt(args, "scenario", "icub-visual-servoing-analytic")
-    modes = [m for m in str(_opt(args, "modes", ",".join(MODES))).split(",") if m]
     ticks = int(_opt(args, "ticks", 200))
     rticks = int(_opt(args, "rendered_ticks", 40))
     repeats = int(_opt(args, "repeats", 3))

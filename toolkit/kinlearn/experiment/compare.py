@@ -42,12 +42,14 @@ def compare(folders: Sequence[str | Path], labels: Sequence[str] | None = None
 
     Returns:
         ``{"labels", "folders", "final": {label: {metric: spread}}, "runs": {label: n},
-        "paired": {label: {"seeds": n, metric: runs better than the reference}}}``; a metric
-        is left out where a folder's runs do not all have it.
+        "paired": {label: {"seeds": n, metric: runs better than the reference}},
+        "protocol_differences", "setup_differences"}`` (the last two: notes on the folders
+        whose protocol, robot or task space differ from the reference's); a metric is left out
+        where a folder's runs do not all have it.
 
     Raises:
         ConfigError: fewer than two folders, labels of another count or repeated, a folder
-            that is not a results folder.
+            that is not a results folder, folders of different experiments (arm, iCub).
     """
     paths = [Path(f) for f in folders]
     if len(paths) < 2:
@@ -59,6 +61,8 @@ def compare(folders: Sequence[str | Path], labels: Sequence[str] | None = None
         raise ConfigError(f"--label: {names} for {len(paths)} folders; expected one distinct "
                           "label per folder", source="<command line>", field="--label",
                           value=names, expected=f"{len(paths)} distinct labels")
+    scenarios = _scenarios(names, paths)
+    _refuse_other_experiments(names, paths, scenarios)
     summaries = {n: _summary(p) for n, p in zip(names, paths)}
     # summary.json holds these statistics over its runs (for the metrics all runs have)
     final = {name: {m: {stat: s[stat][m] for stat in STATS} for m in METRICS
@@ -78,7 +82,8 @@ def compare(folders: Sequence[str | Path], labels: Sequence[str] | None = None
         paired[name] = counts
     return {"labels": names, "folders": [str(p) for p in paths], "reference": ref,
             "final": final, "runs": {n: len(s["runs"]) for n, s in summaries.items()},
-            "paired": paired, "protocol_differences": _protocol_differences(names, paths)}
+            "paired": paired, "protocol_differences": _protocol_differences(names, scenarios),
+            "setup_differences": _setup_differences(names, scenarios)}
 
 
 #: protocol fields that make final metrics of two folders incomparable when they differ
@@ -86,18 +91,93 @@ PROTOCOL_FIELDS = ("test_seed", "test_tasks", "train_steps", "goal_threshold", "
                    "task_distance")
 
 
-def _protocol_differences(names: list[str], paths: list[Path]) -> list[str]:
-    """'label: protocol.F = a (reference: b)' for every protocol field that differs."""
+def _scenarios(names: list[str], paths: list[Path]) -> dict[str, dict[str, Any]]:
+    """Each folder's scenario.yaml as a mapping ({} where there is none or it is unreadable)."""
     from kinlearn.scenario import read_yaml
 
-    protocols = {}
+    out = {}
     for name, path in zip(names, paths):
         scenario = path / "scenario.yaml"
         try:
             data = read_yaml(scenario) if scenario.is_file() else {}
         except ConfigError:
             data = {}
-        protocols[name] = data.get("protocol", {}) if isinstance(data, dict) else {}
+        out[name] = data
+    return out
+
+
+def _section(data: dict[str, Any], key: str) -> dict[str, Any]:
+    value = data.get(key)
+    return value if isinstance(value, dict) else {}
+
+
+ARM = "the arm protocol"
+"""What a scenario without an ``experiment`` key runs (``kinlearn run`` of an arm scenario)."""
+
+
+def _experiment(data: dict[str, Any]) -> str | None:
+    """The experiment a folder ran: its ``experiment`` key, ARM, or None (no scenario.yaml)."""
+    return str(data["experiment"]) if "experiment" in data else (ARM if data else None)
+
+
+def _refuse_other_experiments(names: list[str], paths: list[Path],
+                              scenarios: dict[str, dict[str, Any]]) -> None:
+    """Refuse folders of different experiments (the arm protocol, iCub visual servoing).
+
+    Their metrics share names but not meaning (other robots, tasks, tests and test phases), so
+    neither the table nor the runs paired by seed would compare anything.
+
+    Raises:
+        ConfigError: naming both folders and their experiments.
+    """
+    ref = _experiment(scenarios[names[0]])
+    for name, path in zip(names[1:], paths[1:]):
+        theirs = _experiment(scenarios[name])
+        if ref is not None and theirs is not None and theirs != ref:
+            raise ConfigError(f"{path}: results of {theirs!r}, but {paths[0]} holds {ref!r}; "
+                              "compare pairs folders of one experiment (their metrics measure "
+                              "different tasks otherwise)", source=str(path / "scenario.yaml"),
+                              field="experiment", value=theirs, expected=ref)
+
+
+def _robot(data: dict[str, Any]) -> str | None:
+    """The robot of a scenario as text: its URDF or catalog name, and its own chain if any."""
+    robot = _section(data, "robot")
+    what = robot.get("urdf") or robot.get("name")
+    if what is None:
+        return None
+    chain = [f"{k} {robot[k]!r}" for k in ("joints", "ee_frame") if robot.get(k) is not None]
+    return str(what) + (f" ({', '.join(chain)})" if chain and not robot.get("urdf") else "")
+
+
+def _task_space(data: dict[str, Any]) -> str | None:
+    """The task space of a scenario as text (with the viewpoint of an egocentric one)."""
+    ts = _section(data, "task_space")
+    kind = ts.get("kind")
+    if kind == "egocentric" and ts.get("viewpoint") is not None:
+        return f"egocentric, viewpoint {ts['viewpoint']}"
+    return None if kind is None else str(kind)
+
+
+def _setup_differences(names: list[str], scenarios: dict[str, dict[str, Any]]) -> list[str]:
+    """'label: robot X (reference L: Y)' where a folder's robot or task space differs.
+
+    Such folders measure other tasks (another robot) or their metrics in other coordinates
+    (ae_deg, pe of another task space): the paired runs are not like for like.
+    """
+    ref = scenarios[names[0]]
+    out = []
+    for name in names[1:]:
+        for what, of in (("robot", _robot), ("task space", _task_space)):
+            a, b = of(ref), of(scenarios[name])
+            if a is not None and b is not None and a != b:
+                out.append(f"{name}: {what} {b} (reference {names[0]}: {a})")
+    return out
+
+
+def _protocol_differences(names: list[str], scenarios: dict[str, dict[str, Any]]) -> list[str]:
+    """'label: protocol.F = a (reference: b)' for every protocol field that differs."""
+    protocols = {name: _section(data, "protocol") for name, data in scenarios.items()}
     ref = protocols[names[0]]
     out = []
     for name in names[1:]:
@@ -123,6 +203,9 @@ def table(report: dict[str, Any]) -> str:
         better = ", ".join(f"{m} {counts[m]}" for m in metrics if m in counts and m != "n_rfs")
         lines.append(f"\n{name} against {report['reference']}, runs of the same seed "
                      f"({counts['seeds']}): better in {better}")
+    for line in report.get("setup_differences", []):
+        lines.append(f"\nnote: the robots or task spaces differ, the metrics measure other "
+                     f"tasks or coordinates and the paired runs are not like for like: {line}")
     for line in report.get("protocol_differences", []):
         lines.append(f"\nnote: the protocols differ, the figures are not like for like: {line}")
     return "\n".join(lines)

@@ -70,6 +70,37 @@ def with_params(model: Path, params: dict[str, Any], out: Path) -> Path:
     return out
 
 
+_WHY_FIXED = {
+    "learner": "the saved models are tested, learning off; use --learner-set for a model's "
+               "parameters",
+    "protocol.train_steps": "the saved models are tested, learning off",
+    "protocol.test_seed": "use --test-seed for the test set",
+    "runs": "it tests the folder's saved models, one per run; use --run to choose them",
+    "seed": "each saved model keeps the seed it was learned with, and the test set depends on "
+            "the test seed only; use --test-seed for another test set",
+}
+"""Scenario fields kinlearn retest sets itself (a key, or a section of them), and why."""
+
+
+def _refuse_fixed(overrides: dict[str, Any]) -> None:
+    """Refuse a ``--set`` of a field kinlearn retest fixes (it would be ignored otherwise).
+
+    Raises:
+        ConfigError: naming ``--set KEY`` and why retest fixes it.
+    """
+    for key, value in overrides.items():
+        # the field itself, a key below it, or a section holding it (`--set protocol={...}`)
+        hits = [f for f in _WHY_FIXED if key == f or key.startswith(f + ".")]
+        if isinstance(value, dict):
+            hits += [f for f in _WHY_FIXED if f.startswith(key + ".")
+                     and f.split(".", 1)[1] in value]
+        if hits:
+            raise ConfigError(f"--set {key}: kinlearn retest fixes it ({_WHY_FIXED[hits[0]]})",
+                              source="<command line>", field="--set", value=key,
+                              expected="a field other than learner.*, protocol.train_steps, "
+                                       "protocol.test_seed, runs and seed")
+
+
 def retest(results: str | Path, test_seeds: Sequence[int] | None = None, *,
            runs: Sequence[int] | None = None,
            overrides: dict[str, Any] | None = None,
@@ -108,16 +139,7 @@ def retest(results: str | Path, test_seeds: Sequence[int] | None = None, *,
     if not scenario_file.is_file():
         raise ConfigError(f"{folder}: no scenario.yaml; not a kinlearn results folder",
                           source=str(folder), field="scenario.yaml")
-    fixed = sorted(k for k in (overrides or {})
-                   if k.startswith("learner.") or k in ("protocol.train_steps",
-                                                        "protocol.test_seed"))
-    if fixed:
-        raise ConfigError(f"--set {fixed[0]}: kinlearn retest fixes it (the saved models are "
-                          "tested, learning off); use --test-seed for the test set and "
-                          "--learner-set for a model's parameters", source="<command line>",
-                          field="--set", value=fixed[0],
-                          expected="a field other than learner.*, protocol.train_steps and "
-                                   "protocol.test_seed")
+    _refuse_fixed(overrides or {})
     raw = read_yaml(scenario_file)
     if "experiment" in raw:
         raise ConfigError(f"{scenario_file}: experiment {raw['experiment']!r}; kinlearn retest "
@@ -127,8 +149,8 @@ def retest(results: str | Path, test_seeds: Sequence[int] | None = None, *,
     models = saved_models(folder)
     # a broken scenario.yaml is reported as such; the folder's own init_from (if any) is not
     # needed: each run's saved model replaces it
-    own = load_scenario(str(scenario_file), {"learner.init_from": str(models[0][1]),
-                                             "learner.params": {}})
+    own = load_scenario(str(scenario_file), fixed={"learner.init_from": str(models[0][1]),
+                                                   "learner.params": {}})
     if not test_seeds:
         test_seeds = [own.protocol.test_seed]
     summary = folder / "summary.json"
@@ -162,8 +184,7 @@ def retest(results: str | Path, test_seeds: Sequence[int] | None = None, *,
             if learner_params:
                 model = with_params(model, learner_params, Path(tmp) / f"{index:03d}.npz")
             for ts in test_seeds:
-                sc = load_scenario(str(scenario_file), {
-                    **(overrides or {}),
+                sc = load_scenario(str(scenario_file), overrides, fixed={
                     "learner.init_from": str(model), "learner.params": {},
                     "protocol.train_steps": 0, "protocol.test_seed": int(ts)})
                 result = run_direct(sc, sc.seed + index)

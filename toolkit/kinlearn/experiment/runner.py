@@ -1,4 +1,7 @@
-"""``kinlearn run`` and ``kinlearn demo``: runs in worker processes, resumable, with progress."""
+"""``kinlearn run``: runs in worker processes, resumable, with progress.
+
+``kinlearn demo`` is :mod:`kinlearn.experiment.demo`.
+"""
 
 from __future__ import annotations
 
@@ -27,6 +30,8 @@ from kinlearn.interrupt import sigterm_as_interrupt, stop_pool
 from kinlearn.learning.persistence import atomic_write_bytes, save
 from kinlearn.scenario import (
     Scenario,
+    find_scenario,
+    given_by,
     installed_learner,
     learner_params,
     load_scenario,
@@ -249,14 +254,17 @@ def raise_stop(stop: BaseException | None, out: Path, finished: int) -> None:
     raise stop
 
 
-def require_plugin(sc: Scenario) -> None:
+def require_plugin(sc: Scenario, source: str | None = None) -> None:
     """Refuse a scenario whose learner plugin is not installed, before anything is written.
 
+    ``source``: where ``learner.name`` came from (the file, or ``--set learner.name``);
+    default: the scenario's name.
+
     Raises:
-        ConfigError: naming the scenario, ``learner.name``, the value and the installed ones.
+        ConfigError: naming the source, ``learner.name``, the value and the installed ones.
     """
     if sc.learner.name != "analytic" and not sc.learner.init_from:
-        installed_learner(sc.learner.name, f"scenario {sc.name!r}")
+        installed_learner(sc.learner.name, source or f"scenario {sc.name!r}")
 
 
 def _differences(path: Path, sc: Scenario) -> list[tuple[str, Any, Any]]:
@@ -270,6 +278,9 @@ def _differences(path: Path, sc: Scenario) -> list[tuple[str, Any, Any]]:
 
     old = resolved(scenario_from_dict(read_yaml(path), source=str(path)))
     new = resolved(sc)
+    urdf = old["robot"].get("urdf")
+    if urdf:   # a folder's relative URDF (written before they were absolute): the current dir's
+        old["robot"]["urdf"] = str(Path(urdf).resolve())
     for key in ("runs", "engine"):
         old.pop(key, None)
         new.pop(key, None)
@@ -392,7 +403,8 @@ def resolved(sc: Scenario) -> dict[str, Any]:
 
     Beyond the schema's own defaults: every parameter of the learner plugin (its params
     dataclass; unless the model comes from ``learner.init_from``, whose saved params rule) and
-    the QP solver the controller will use.
+    the QP solver a ``qp`` controller uses (also for ``svd``, which has none: the solver
+    ``--set controller.kind=qp`` would use).
     """
     import dataclasses
 
@@ -400,7 +412,7 @@ def resolved(sc: Scenario) -> dict[str, Any]:
     params = learner_params(sc)
     if params is not None:
         data["learner"]["params"] = dataclasses.asdict(params)
-    if data["controller"]["kind"] == "qp" and not data["controller"].get("solver"):
+    if not data["controller"].get("solver"):   # null: the QP controller's default backend
         from kinlearn.control.qp_backends import DEFAULT_SOLVER
 
         data["controller"]["solver"] = DEFAULT_SOLVER
@@ -429,6 +441,8 @@ def _resolve(args: argparse.Namespace, name: str) -> tuple[Scenario, Path]:
     if getattr(args, "engine", None):
         overrides["engine"] = args.engine
     sc = load_scenario(name, overrides)
+    setter = given_by(overrides, "learner.name")
+    require_plugin(sc, f"--set {setter}" if setter else str(find_scenario(name)))
     out = Path(args.out) if args.out else Path("results") / (sc.name or "unnamed")
     return sc, out
 
@@ -481,53 +495,4 @@ def run_command(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         return 130
     print_table(summary, f"{sc.name}: final offline metrics ({out})")
-    return 0
-
-
-DEMO_SCENARIOS = ("arm7-cartesian-analytic", "arm7-cartesian-linear", "arm7-cartesian-rbfn")
-DEMO_SETTINGS = {"protocol.train_steps": 6000, "protocol.test_every": 2000, "runs": 2}
-
-
-def demo_command(args: argparse.Namespace) -> int:
-    """``kinlearn demo``: short versions of the main scenarios, one comparison table."""
-    from kinlearn.learning import discover
-
-    rows = []
-    base = Path(args.out) if args.out else Path("results") / "demo"
-    installed = discover().plugins
-    t0 = time.perf_counter()
-    sc = None
-    for name in DEMO_SCENARIOS:
-        overrides = {**DEMO_SETTINGS, **parse_overrides(args.set)}
-        if args.runs is not None:
-            overrides["runs"] = args.runs
-        if args.seed is not None:
-            overrides["seed"] = args.seed
-        if getattr(args, "engine", None):
-            overrides["engine"] = args.engine
-        sc = load_scenario(name, overrides)
-        if sc.learner.name != "analytic" and sc.learner.name not in installed:
-            print(f"demo: skipping {name}: learner {sc.learner.name!r} is not installed",
-                  file=sys.stderr)
-            continue
-        workers = args.workers if args.workers is not None else min(2, os.cpu_count() or 1)
-        try:
-            summary = run_scenario(sc, base / name, workers=workers,
-                                   progress=not args.no_progress, backend=args.backend)
-        except KeyboardInterrupt:
-            return 130
-        rows.append((name, summary))
-    if sc is None:
-        return 0
-    p = sc.protocol
-    print(f"\nkinlearn demo: arm7, {p.train_steps} training steps, test on {p.test_tasks} "
-          f"fixed tasks every {p.test_every} steps, medians over {sc.runs} run(s) from seed "
-          f"{sc.seed} ({time.perf_counter() - t0:.0f} s)")
-    print(f"{'scenario':<28} {'GR %':>7} {'PE %':>7} {'AE deg':>7} {'steps':>7} {'RFs':>6} "
-          f"{'jac_err':>8}")
-    for name, s in rows:
-        m = s["median"]
-        print(f"{name:<28} {m['gr']:>7.1f} {m['pe']:>7.1f} {m['ae_deg']:>7.1f} "
-              f"{m['steps']:>7.1f} {m['n_rfs']:>6.0f} {m['jac_err']:>8.3f}")
-    print(f"results: {base}/<scenario>/ (summary.json, runs/, figures/)")
     return 0

@@ -258,6 +258,14 @@ _POSITIVE = ("protocol.train_steps", "protocol.test_every", "protocol.step_limit
              "asterisk.rays", "runs")
 
 
+_WHY_POSITIVE = {
+    "protocol.train_steps": "the iCub experiment has no test-only mode (unlike the arm "
+                            "scenarios it has no learner.init_from, and each asterisk test ends a "
+                            "training phase); --set protocol.train_steps=1 gives one test after a "
+                            "single step",
+}
+"""Why a field of :data:`_POSITIVE` cannot be 0 where the arm scenarios accept it."""
+
 _NON_NEGATIVE = ("task_space.quantum", "task_space.target_quantum", "protocol.explore",
                  "protocol.home_tolerance", "protocol.view_margin", "protocol.min_distance",
                  "protocol.neck_margin", "protocol.sample_min_error", "seed")
@@ -331,6 +339,33 @@ def _coerce(value: Any, tp: Any, dotted: str, source: str) -> Any:
     return value
 
 
+def _unknown_key(key: Any, names: list[str], value: Any, source: str, prefix: str,
+                 ) -> ConfigError:
+    dotted = f"{prefix}.{key}" if prefix else str(key)
+    close = difflib.get_close_matches(str(key), names, n=1)
+    hint = f" (did you mean {close[0]!r}?)" if close else ""
+    return ConfigError(f"{source}: unknown key {dotted!r}{hint}; valid keys"
+                       f"{' of ' + prefix if prefix else ''}: {', '.join(names)}",
+                       source=source, field=dotted, value=value, expected=", ".join(names))
+
+
+def _check_keys(cls: type, data: Any, source: str, prefix: str) -> None:
+    """Refuse a key of ``data`` (or of its sections) that is not a field of ``cls``.
+
+    Checked before any value, so that a misspelt key is named, not hidden behind another key's
+    bad value.
+    """
+    if not isinstance(data, dict):
+        return   # (_build names a section that is not a mapping)
+    hints = typing.get_type_hints(cls)
+    names = [f.name for f in dataclasses.fields(cls)]
+    for key, value in data.items():
+        if key not in names:
+            raise _unknown_key(key, names, value, source, prefix)
+        if dataclasses.is_dataclass(hints[key]):
+            _check_keys(hints[key], value, source, f"{prefix}.{key}" if prefix else str(key))
+
+
 def _build(cls: type, data: Any, source: str, prefix: str) -> Any:
     if not isinstance(data, dict):
         raise ConfigError(f"{source}: {prefix or 'the scenario'} must be a mapping, got "
@@ -342,12 +377,7 @@ def _build(cls: type, data: Any, source: str, prefix: str) -> Any:
     for key, value in data.items():
         dotted = f"{prefix}.{key}" if prefix else str(key)
         if key not in names:
-            close = difflib.get_close_matches(str(key), names, n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else ""
-            raise ConfigError(f"{source}: unknown key {dotted!r}{hint}; valid keys"
-                              f"{' of ' + prefix if prefix else ''}: {', '.join(names)}",
-                              source=source, field=dotted, value=value,
-                              expected=", ".join(names))
+            raise _unknown_key(key, names, value, source, prefix)
         tp = hints[key]
         if dataclasses.is_dataclass(tp):
             kwargs[key] = _build(tp, value, source, dotted)
@@ -358,8 +388,9 @@ def _build(cls: type, data: Any, source: str, prefix: str) -> Any:
                               f"{', '.join(_CHOICES[dotted])}", source=source, field=dotted,
                               value=v, expected=" | ".join(_CHOICES[dotted]))
         if dotted in _POSITIVE and not (math.isfinite(v) and v > 0):
-            raise ConfigError(f"{source}: {dotted} must be positive, got {v!r}", source=source,
-                              field=dotted, value=v, expected="> 0")
+            why = f"; {_WHY_POSITIVE[dotted]}" if dotted in _WHY_POSITIVE else ""
+            raise ConfigError(f"{source}: {dotted} must be positive, got {v!r}{why}",
+                              source=source, field=dotted, value=v, expected="> 0")
         kwargs[key] = v
     try:
         return cls(**kwargs)
@@ -421,6 +452,7 @@ def _load(data: dict[str, Any], source: str, stem: str,
         set_dotted(data, key, value)
     if overrides:
         source = f"{source} (with --set overrides)"
+    _check_keys(IcubScenario, data, source, "")
     sc = _build(IcubScenario, data, source, "")
     _check_values(sc, source)
     return sc

@@ -13,6 +13,7 @@ from kinlearn.learning.types import (
     RegressionSpec,
     Regressor,
     Sample,
+    check_query,
     check_sample,
 )
 
@@ -29,6 +30,7 @@ __all__ = [
     "Regressor",
     "Sample",
     "build_params",
+    "check_query",
     "check_sample",
     "create",
     "create_regressor",

@@ -8,8 +8,15 @@ from typing import Any
 
 import numpy as np
 
-from kinlearn.errors import KinlearnError, PluginError, SampleError
-from kinlearn.learning.types import FloatArray, JacobianLearner, LearnerSpec, Sample, check_sample
+from kinlearn.errors import KinlearnError, PluginError, SampleError, ShapeError
+from kinlearn.learning.types import (
+    FloatArray,
+    JacobianLearner,
+    LearnerSpec,
+    Sample,
+    check_query,
+    check_sample,
+)
 
 
 def plugin_failed(owner: str, call: str, exc: Exception) -> PluginError:
@@ -92,15 +99,19 @@ class Learner:
         """Predicted Jacobian at q, shape (n_task, n_joints).
 
         Raises:
-            ValueError: q of another size than the spec's joints.
+            ShapeError: q of another size than the spec's joints (a ``ValueError``).
+            NotWithinLimitsError: a non-finite q, or a joint further than one joint range
+                outside the spec's limits (the rule samples follow; a ``ValueError``).
             PluginError: the plugin returned another shape, or failed.
 
-        A non-finite entry is passed on: the controllers answer it with dq = 0 and count it
-        (``stats["nonfinite"]``).
+        A non-finite entry of the plugin's J is passed on: the controllers answer it with
+        dq = 0 and count it (``stats["nonfinite"]``).
         """
         q = np.asarray(q, dtype=np.float64).reshape(-1)
         if q.shape[0] != self.spec.n_joints:
-            raise ValueError(f"q has {q.shape[0]} entries, expected {self.spec.n_joints}")
+            raise ShapeError(f"learner {self.name!r}: q has {q.shape[0]} entries, expected "
+                             f"{self.spec.n_joints} (the spec's n_joints)")
+        check_query(q, self.spec, f"learner {self.name!r}")
         try:
             J = self.impl.jacobian(q)
         except (KinlearnError, ValueError):

@@ -10,7 +10,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from kinlearn.errors import SampleError
+from kinlearn.errors import NotWithinLimitsError, SampleError, ShapeError
 
 FloatArray = NDArray[np.float64]
 
@@ -90,10 +90,43 @@ def check_sample(sample: Sample, spec: LearnerSpec, owner: str = "learner") -> N
     raise SampleError(f"{owner}: sample refused ({why}), the model is unchanged: {sample}")
 
 
+@numba.njit(cache=True)
+def _query_fault(q: FloatArray, lower: FloatArray,
+                 upper: FloatArray) -> int:  # pragma: no cover - compiled
+    """-1 if q is fine for a Jacobian query, else the index of the first bad joint.
+
+    A joint is bad if it is not finite or lies further than one joint range outside the joint
+    box (the rule :func:`check_sample` uses).
+    """
+    for i in range(q.shape[0]):
+        r = upper[i] - lower[i]
+        if not (lower[i] - r <= q[i] <= upper[i] + r):   # also True for NaN
+            return i
+    return -1
+
+
+def check_query(q: FloatArray, spec: LearnerSpec, owner: str = "learner") -> None:
+    """Refuse a Jacobian query at a non-finite q, or one far outside the spec's limits.
+
+    Far: further than one joint range outside them; no model was learned there (a query from
+    another robot, or a unit error). ``q`` is a float64 vector of ``spec.n_joints`` entries
+    (the caller's check).
+
+    Raises:
+        kinlearn.errors.NotWithinLimitsError: naming the joint (``q[i]``), its value and limits.
+    """
+    i = _query_fault(q, spec.lower_array, spec.upper_array)
+    if i < 0:
+        return
+    raise NotWithinLimitsError(f"q[{i}]", float(q[i]), spec.joint_lower[i], spec.joint_upper[i],
+                               f"{owner}: a Jacobian query must be finite and at most one joint "
+                               "range outside the limits")
+
+
 def _vector(name: str, value: object, size: int | None = None) -> FloatArray:
     arr = np.asarray(value, dtype=np.float64).reshape(-1)
     if size is not None and arr.shape[0] != size:
-        raise ValueError(f"{name} must have {size} entries, got {arr.shape[0]}")
+        raise ShapeError(f"{name} must have {size} entries, got {arr.shape[0]}")
     return arr
 
 
@@ -104,6 +137,10 @@ class Sample:
     At configuration ``q`` [rad] the joint velocity ``dq`` [rad/s] moved the
     task position ``x`` (task units, e.g. m) with velocity ``dx`` [task units/s].
     For the first-order (Jacobian) problem ``dx ~= J(q) dq``.
+
+    Raises:
+        kinlearn.errors.SampleError: q and dq (or x and dx) of different lengths (a
+            ``ValueError``).
     """
 
     q: FloatArray
@@ -115,9 +152,11 @@ class Sample:
         for name in ("q", "dq", "x", "dx"):
             object.__setattr__(self, name, _vector(name, getattr(self, name)))
         if self.q.shape != self.dq.shape:
-            raise ValueError(f"q and dq differ in length: {self.q.shape[0]} vs {self.dq.shape[0]}")
+            raise SampleError(f"Sample: q and dq differ in length: {self.q.shape[0]} vs "
+                              f"{self.dq.shape[0]}")
         if self.x.shape != self.dx.shape:
-            raise ValueError(f"x and dx differ in length: {self.x.shape[0]} vs {self.dx.shape[0]}")
+            raise SampleError(f"Sample: x and dx differ in length: {self.x.shape[0]} vs "
+                              f"{self.dx.shape[0]}")
 
     def is_finite(self) -> bool:
         """True if every entry of q, dq, x and dx is finite."""
@@ -219,11 +258,11 @@ class RegressionSpec:
         """``x`` as a float64 vector of n_in entries (a query; NaN is passed on).
 
         Raises:
-            ValueError: another number of entries.
+            kinlearn.errors.ShapeError: another number of entries (a ``ValueError``).
         """
         v = np.asarray(x, dtype=np.float64).reshape(-1)
         if v.shape[0] != self.n_in:
-            raise ValueError(f"{owner}: x has {v.shape[0]} entries, expected n_in = {self.n_in}")
+            raise ShapeError(f"{owner}: x has {v.shape[0]} entries, expected n_in = {self.n_in}")
         return v
 
     def check_sample(self, x: FloatArray, y: FloatArray,
@@ -234,14 +273,15 @@ class RegressionSpec:
         the model as it was.
 
         Raises:
-            ValueError: another number of entries, or a non-finite value.
+            kinlearn.errors.ShapeError: another number of entries (a ``ValueError``).
+            kinlearn.errors.SampleError: a non-finite value (a ``ValueError``).
         """
         v = self.check_input(x, owner)
         w = np.asarray(y, dtype=np.float64).reshape(-1)
         if w.shape[0] != self.n_out:
-            raise ValueError(f"{owner}: y has {w.shape[0]} entries, expected n_out = {self.n_out}")
+            raise ShapeError(f"{owner}: y has {w.shape[0]} entries, expected n_out = {self.n_out}")
         if not (np.isfinite(v).all() and np.isfinite(w).all()):
-            raise ValueError(f"{owner}: non-finite sample rejected (x = {v}, y = {w})")
+            raise SampleError(f"{owner}: non-finite sample rejected (x = {v}, y = {w})")
         return v, w
 
     def check_batch(self, X: FloatArray, Y: FloatArray,
@@ -250,7 +290,8 @@ class RegressionSpec:
         row is checked before the first is learned.
 
         Raises:
-            ValueError: other shapes, or a non-finite value (its row is named).
+            kinlearn.errors.ShapeError: other shapes (a ``ValueError``).
+            kinlearn.errors.SampleError: a non-finite value, its row named (a ``ValueError``).
         """
         A = np.ascontiguousarray(X, dtype=np.float64)
         B = np.ascontiguousarray(Y, dtype=np.float64)
@@ -259,12 +300,12 @@ class RegressionSpec:
         if B.ndim == 1 and self.n_out == 1:
             B = B.reshape(-1, 1)
         if A.ndim != 2 or A.shape[1] != self.n_in or B.shape != (A.shape[0], self.n_out):
-            raise ValueError(f"{owner}: X has shape {A.shape} and Y {B.shape}, expected "
+            raise ShapeError(f"{owner}: X has shape {A.shape} and Y {B.shape}, expected "
                              f"(N, {self.n_in}) and (N, {self.n_out})")
         bad = ~(np.isfinite(A).all(axis=1) & np.isfinite(B).all(axis=1))
         if bad.any():
-            raise ValueError(f"{owner}: non-finite sample in row {int(np.argmax(bad))} rejected; "
-                             "nothing was learned")
+            raise SampleError(f"{owner}: non-finite sample in row {int(np.argmax(bad))} "
+                              "rejected; nothing was learned")
         return A, B
 
 
