@@ -4,7 +4,6 @@ import json
 
 import numpy as np
 import pytest
-
 from kinlearn.bench.common import current_rss_mib, memory_info, state_bytes
 from kinlearn.cli import main
 

@@ -4,7 +4,6 @@ import importlib
 import sys
 
 import pytest
-
 from kinlearn import numba_cache
 from kinlearn.experiment.runner import run_scenario
 from kinlearn.learning import registry

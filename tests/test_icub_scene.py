@@ -12,11 +12,11 @@ pytest.importorskip("pydrake")
 pytest.importorskip("trimesh")
 
 from kinlearn.icub import meshes  # noqa: E402
-from kinlearn.learning.persistence import current_umask  # noqa: E402
 from kinlearn.icub.description import load_additions, servo_robot  # noqa: E402
-from kinlearn.urdf_edit import matrix_to_rpy, rpy_to_matrix  # noqa: E402
 from kinlearn.kinematics import Kinematics  # noqa: E402
+from kinlearn.learning.persistence import current_umask  # noqa: E402
 from kinlearn.robots import load_robot  # noqa: E402
+from kinlearn.urdf_edit import matrix_to_rpy, rpy_to_matrix  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -173,7 +173,7 @@ def test_servo_chain_and_image_offset_jacobians_against_finite_differences(world
         _, De = image_offsets(kh, rig, q)
         n_arm = robot.n_joints - De.shape[1]
 
-        def offsets(neck, q=q):
+        def offsets(neck, q=q, n_arm=n_arm):
             return image_offsets(kh, rig, np.concatenate([q[:n_arm], neck]))[0]
 
         np.testing.assert_allclose(De, fd_jacobian(offsets, q[n_arm:]), rtol=1e-6, atol=1e-8)

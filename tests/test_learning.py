@@ -304,7 +304,7 @@ def test_a_plugin_failing_inside_a_call_is_a_plugin_error_with_its_name():
     with pytest.raises(PluginError, match=r"jacobian\(q\) raised IndexError: index 9"):
         learner.jacobian(np.zeros(3))
     with pytest.raises(PluginError, match="n_rfs"):
-        learner.n_rfs
+        _ = learner.n_rfs   # the property's read raises
     learner.impl = type("Rejects", (), {"learn": lambda self, s: (_ for _ in ()).throw(
         ValueError("sample rejected"))})()
     with pytest.raises(ValueError, match="sample rejected") as info:  # passed on as it is

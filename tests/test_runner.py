@@ -5,7 +5,6 @@ import subprocess
 import sys
 
 import pytest
-
 from kinlearn.cli import main
 from kinlearn.experiment.results import read_curve
 from kinlearn.learning import load
@@ -31,7 +30,8 @@ def test_results_folder_layout_and_resume(tmp_path, capsys):
     # the summary's figures are the runs' last test phase
     finals = [curve["dir_err_deg"][-1],
               read_curve(out / "runs" / "001" / "curve.csv")["dir_err_deg"][-1]]
-    assert summary["median"]["dir_err_deg"] == pytest.approx(sum(finals) / 2, rel=1e-5)  # the CSV keeps 6 digits
+    # the CSV keeps 6 digits
+    assert summary["median"]["dir_err_deg"] == pytest.approx(sum(finals) / 2, rel=1e-5)
     assert summary["min"]["dir_err_deg"] == pytest.approx(min(finals), rel=1e-5)
     assert load(out / "runs" / "001" / "model.npz").name == "linear"
     assert (out / "figures" / "final_boxplots.png").is_file()
@@ -116,7 +116,7 @@ def test_a_failing_or_terminated_single_worker_run_keeps_the_runs_it_finished(tm
     for how in ("error", "sigterm"):
         calls = []
 
-        def second_run_fails(sc_dict, index, out, queue=None, how=how):
+        def second_run_fails(sc_dict, index, out, queue=None, how=how, calls=calls):
             calls.append(index)
             if len(calls) == 2:
                 if how == "sigterm":

@@ -1,8 +1,8 @@
 """Scenario values: every number in its range, errors that name the file, the key and the value.
 
 The user review's findings: values accepted silently (negative or NaN dt, negative thresholds,
-a physics time step that does not divide dt, ``robot.joints`` on a catalog robot), errors raised below the
-schema without the file or dotted key, and ``learner.init_from`` models that do not fit.
+a physics time step that does not divide dt, ``robot.joints`` on a catalog robot), errors raised
+below the schema without the file or dotted key, and ``learner.init_from`` models that do not fit.
 """
 
 import math

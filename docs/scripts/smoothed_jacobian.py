@@ -1,4 +1,4 @@
-"""How far is the true Jacobian, averaged over a Gaussian kernel, from the Jacobian itself?
+"""How far the true Jacobian, averaged over a Gaussian kernel, is from the Jacobian itself.
 
 The smoothing error bounds what a first-order local model of that width can reach: its slope is
 at best the kernel-weighted mean of J over the RF. For each kernel: the median over postures
@@ -38,6 +38,7 @@ def smoothing_error(tk: TaskKinematics, lo: np.ndarray, hi: np.ndarray, sigma: n
 
 
 def main(argv: list[str] | None = None) -> None:
+    """Print the median smoothing error of each kernel, for both task spaces."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--postures", type=int, default=150)
     ap.add_argument("--offsets", type=int, default=300)

@@ -1,5 +1,6 @@
-"""How well a learned Jacobian serves inverse control: its relative error and the direction
-error of its inverse.
+"""How well a learned Jacobian serves inverse control.
+
+Two measures: its relative error and the direction error of its inverse.
 
 The protocol's ``jac_err`` (relative Frobenius error |J_hat - J| / |J|) weighs an error by the
 size of the entry it sits in, so it is dominated by the strong directions of J (the big joints'
@@ -78,8 +79,11 @@ def direction_error_deg(J_hat: FloatArray, J: FloatArray) -> float:
 
 def errors_at(jacobian: Callable[[FloatArray], FloatArray], truth: Callable[[FloatArray], FloatArray],
               postures: Iterable[FloatArray]) -> tuple[FloatArray, FloatArray]:
-    """Per posture q: the relative Frobenius error of ``jacobian(q)`` against ``truth(q)`` and
-    :func:`direction_error_deg`; two arrays of shape (number of postures,)."""
+    """Per-posture relative Frobenius errors and direction errors.
+
+    For each posture q: the relative Frobenius error of ``jacobian(q)`` against ``truth(q)`` and
+    :func:`direction_error_deg`; two arrays of shape (number of postures,).
+    """
     pairs = [(jacobian(q), truth(q)) for q in postures]
     return (np.array([relative_error(Jh, J) for Jh, J in pairs]),
             np.array([direction_error_deg(Jh, J) for Jh, J in pairs]))

@@ -77,8 +77,10 @@ def _path_metrics(x: FloatArray, x_target: FloatArray) -> tuple[float, float, fl
 
 
 def _wraps(x: FloatArray, x_target: FloatArray, mask: np.ndarray) -> bool:
-    """Whether a step or a direction to the target of a periodic column is >= pi long, so
-    that the short way round differs from the raw difference."""
+    """Whether a step or a direction to the target of a periodic column is >= pi long.
+
+    If so, the short way round differs from the raw difference.
+    """
     xp = x[:, mask]
     return bool((np.abs(np.diff(xp, axis=0)) >= math.pi).any()
                 or (np.abs(x_target[mask] - xp[:-1]) >= math.pi).any())
@@ -86,9 +88,11 @@ def _wraps(x: FloatArray, x_target: FloatArray, mask: np.ndarray) -> bool:
 
 def _unwrapped(x: FloatArray, x_target: FloatArray,
                mask: np.ndarray) -> tuple[FloatArray, FloatArray]:
-    """(trajectory, per-step targets) with the periodic columns' differences the short way round:
-    the trajectory unwrapped (its steps wrapped into [-pi, pi)), and for step i the target moved
-    by whole turns to within pi of x_{i-1} (row i - 1 of the targets)."""
+    """(trajectory, per-step targets) with the periodic columns' differences the short way round.
+
+    The trajectory is unwrapped (its steps wrapped into [-pi, pi)), and for step i the target is
+    moved by whole turns to within pi of x_{i-1} (row i - 1 of the targets).
+    """
     xu = x.copy()
     steps = wrap_difference(np.diff(x, axis=0), mask)[:, mask]
     xu[1:, mask] = x[0, mask] + np.cumsum(steps, axis=0)

@@ -61,8 +61,9 @@ def periodic_flags(periodic: tuple[bool, ...] | FloatArray | None) -> tuple[bool
 
 def nearest_target(x: FloatArray, target: FloatArray,
                    periodic: tuple[bool, ...] | FloatArray) -> FloatArray:
-    """``target`` with each periodic coordinate moved by a whole number of turns to within pi
-    of ``x``, so that ``target - x`` is the short way round (crossing the branch cut).
+    """``target`` with each periodic coordinate moved by whole turns to within pi of ``x``.
+
+    So ``target - x`` is the short way round (crossing the branch cut).
 
     Only whole turns 2 pi k are added, and only where k != 0: a target already within pi of x
     is returned as it is (the same object), bit for bit.

@@ -53,8 +53,10 @@ def _check_spec(path: str | Path, spec: LearnerSpec, robot: Robot, n_task: int,
 
 def validate_model(path: str | Path, *, robot: str | None = None, task_space: str | None = None,
                    n: int = 1000, seed: int = 0) -> dict[str, Any]:
-    """Relative Frobenius error of the model's J against Pinocchio at n uniform random q, and the
-    direction error of its inverse there (:mod:`kinlearn.jacobian_metrics`).
+    """Check a model's Jacobian against Pinocchio at n uniform random q.
+
+    Reports the relative Frobenius error of the model's J there, and the direction error of its
+    inverse (:mod:`kinlearn.jacobian_metrics`).
 
     Args:
         path: the ``.npz`` model (from ``kinlearn run`` or :func:`kinlearn.learning.save`).

@@ -1,6 +1,9 @@
-"""Milestones of `kinlearn bench fa` curves: error at given iterations and the first iteration below a level.
+"""Milestones of `kinlearn bench fa` curves.
 
-usage: python docs/results/scripts/fa_milestones.py RESULT.json [--at 200000,400000,600000] [--below 0.15]
+The error at given iterations and the first iteration below a level.
+
+usage: python docs/results/scripts/fa_milestones.py RESULT.json
+           [--at 200000,400000,600000] [--below 0.15]
 
 Prints, per variant, the median (min - max) training error at each --at iteration over the runs,
 and per run the first evaluation point whose training error is below --below.
@@ -12,6 +15,7 @@ import numpy as np
 
 
 def main() -> None:
+    """Print the milestones of each variant in the result file."""
     ap = argparse.ArgumentParser()
     ap.add_argument("json")
     ap.add_argument("--at", default="200000,400000,600000")
@@ -31,7 +35,8 @@ def main() -> None:
             first.append(hit[0] if hit else None)
         got = [f for f in first if f is not None]
         print(f"  first below {a.below}: {len(got)}/{len(runs)} runs; "
-              + (f"median {np.median(got) / 1000:.0f} k, {min(got) / 1000:.0f} - {max(got) / 1000:.0f} k; " if got else "")
+              + (f"median {np.median(got) / 1000:.0f} k, "
+                 f"{min(got) / 1000:.0f} - {max(got) / 1000:.0f} k; " if got else "")
               + "per seed " + ", ".join(f"{r['seed']}: {'-' if f is None else f'{f // 1000} k'}"
                                          for r, f in zip(runs, first)))
 

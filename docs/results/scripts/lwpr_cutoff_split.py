@@ -16,23 +16,32 @@ from kinlearn.robots import load_robot
 from kinlearn.testing.streams import TaskPositions, kinematic_stream
 
 pin_one_core()
-robot = load_robot("arm7"); tk = TaskKinematics.of(robot, "cartesian")
+robot = load_robot("arm7")
+tk = TaskKinematics.of(robot, "cartesian")
 spec = robot.spec(n_task=tk.dim, seed=0)
 S = list(kinematic_stream(TaskPositions(tk), spec, 60000, seed=1))
 modes = sys.argv[1:] or ["absolute", "relative"]
 clock = time.process_time if len(modes) > 1 else time.perf_counter
 Ls = {m: create("lwpr", spec, init_D=27, cutoff_mode=m) for m in modes}
-for m, L in Ls.items():
+for _m, L in Ls.items():
     for s in S[:40000]:
-        L.learn(s); L.jacobian(s.q)
+        L.learn(s)
+        L.jacobian(s.q)
 res = {m: {"learn": [], "jac": []} for m in Ls}
 for r in range(4):
     chunk = S[40000 + r * 5000: 40000 + (r + 1) * 5000]
     for m, L in Ls.items():
         tl = tj = 0.0
         for s in chunk:
-            c0 = clock(); L.learn(s); c1 = clock(); L.jacobian(s.q); c2 = clock()
-            tl += c1 - c0; tj += c2 - c1
-        res[m]["learn"].append(tl / len(chunk) * 1e6); res[m]["jac"].append(tj / len(chunk) * 1e6)
+            c0 = clock()
+            L.learn(s)
+            c1 = clock()
+            L.jacobian(s.q)
+            c2 = clock()
+            tl += c1 - c0
+            tj += c2 - c1
+        res[m]["learn"].append(tl / len(chunk) * 1e6)
+        res[m]["jac"].append(tj / len(chunk) * 1e6)
 for m in res:
-    print(m, "learn us/sample", [round(x, 1) for x in res[m]["learn"]], "jacobian", [round(x, 1) for x in res[m]["jac"]])
+    print(m, "learn us/sample", [round(x, 1) for x in res[m]["learn"]],
+          "jacobian", [round(x, 1) for x in res[m]["jac"]])

@@ -1,13 +1,17 @@
-"""Paired comparison of two `kinlearn retest --json` files of the same seeds: per test seed, in how
-many runs B has the lower AE (and the lower jac_err) than A.
+"""Paired comparison of two `kinlearn retest --json` files of the same seeds.
+
+Per test seed: in how many runs B has the lower AE (and the lower jac_err) than A.
 
 usage: python docs/results/scripts/paired_retests.py A.json B.json
 """
 import json
 import sys
 
+
 def rows(path):
+    """The rows of a retest JSON file, keyed by (run, test seed)."""
     return {(r["run"], r["test_seed"]): r for r in json.load(open(path))["rows"]}
+
 
 a, b = rows(sys.argv[1]), rows(sys.argv[2])
 for ts in sorted({k[1] for k in a}, key=lambda t: (t != 424242, t)):

@@ -92,8 +92,11 @@ def full_distance(kern: np.ndarray, metric: np.ndarray, d: int, k: int, z: np.nd
 
 @helper
 def within(count: int, limit: float, idx: np.ndarray, dist: np.ndarray) -> int:
-    """Keep the RFs k < count with dist[k] <= limit: their slots in ``idx``, their distances
-    moved to the front of ``dist`` (in place, in order); returns how many."""
+    """Keep the RFs k < count with dist[k] <= limit; return how many.
+
+    Their slots k are written to the front of ``idx`` and their distances moved to the front of
+    ``dist`` (in place, in order).
+    """
     na = 0
     for k in range(count):
         q = dist[k]

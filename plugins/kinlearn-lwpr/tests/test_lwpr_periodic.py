@@ -84,8 +84,9 @@ def test_periodic_jacobian_is_the_derivative_of_the_prediction(learners, fd_jaco
     for q in QS[::7]:
         J = learner.jacobian(np.array([q]))
         # the prediction's differences taken the short way round, as the toolkit's samples do
-        J_fd = fd_jacobian(lambda p: _wrap(learner.predict(p)[0] - learner.predict(np.array([q]))[0]),
-                           np.array([q]))
+        J_fd = fd_jacobian(
+            lambda p, q=q: _wrap(learner.predict(p)[0] - learner.predict(np.array([q]))[0]),
+            np.array([q]))
         np.testing.assert_allclose(J, J_fd, rtol=1e-5, atol=1e-6)
 
 

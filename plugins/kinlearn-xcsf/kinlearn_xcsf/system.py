@@ -136,7 +136,7 @@ def _accumulate(pop: Population, midx: np.ndarray, nm: int, min_exp: int,
 
 @njit(cache=True)
 def _add_scaled(out: np.ndarray, w: float, B: np.ndarray) -> None:
-    """out += w B, elementwise over (d, k)."""
+    """Add w B to ``out`` in place (out += w B), elementwise over (d, k)."""
     d, k = out.shape
     for a in range(d):
         for o in range(k):
@@ -254,8 +254,11 @@ def closest_model(pop: Population, x: np.ndarray, min_exp: int, k_micro: int,
 @njit(cache=True)
 def query_model(pop: Population, x: np.ndarray, min_exp: int, closest: bool, ccm: int,
                 out: np.ndarray) -> int:
-    """The model a query uses: :func:`closest_model` if ``ccm`` > 0 (falling back to
-    :func:`mixed_model` when no RF qualifies), else :func:`mixed_model`."""
+    """The model a query uses.
+
+    :func:`closest_model` if ``ccm`` > 0 (falling back to :func:`mixed_model` when no RF
+    qualifies), else :func:`mixed_model`.
+    """
     if ccm > 0:
         used = closest_model(pop, x, min_exp, ccm, out)
         if used > 0:

@@ -61,7 +61,7 @@ def _proc_status_mib(key: str) -> float | None:
 
 
 def current_rss_mib() -> float | None:
-    """This process' resident set size now [MiB] (Linux /proc; None elsewhere)."""
+    """The current process' resident set size now [MiB] (Linux /proc; None elsewhere)."""
     return _proc_status_mib("VmRSS")
 
 

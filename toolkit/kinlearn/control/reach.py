@@ -25,8 +25,8 @@ from kinlearn.control.profile import VelocityProfile
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.learning.types import FloatArray
 from kinlearn.metrics import task_metrics
-from kinlearn.taskspace import nearest_target, periodic_flags
 from kinlearn.tasks import Task
+from kinlearn.taskspace import nearest_target, periodic_flags
 
 __all__ = ["DEFAULT_PROFILE", "OnStep", "ReachResult", "reach"]
 

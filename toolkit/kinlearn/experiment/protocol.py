@@ -36,8 +36,8 @@ from kinlearn.jacobian_metrics import direction_error_deg
 from kinlearn.learning.types import FloatArray
 from kinlearn.metrics import aggregate, task_metrics
 from kinlearn.scenario import ProtocolConfig
-from kinlearn.taskspace import nearest_target, periodic_flags
 from kinlearn.tasks import Task
+from kinlearn.taskspace import nearest_target, periodic_flags
 
 
 @dataclass(frozen=True)

@@ -23,8 +23,10 @@ def view_frame(rig: StereoRig) -> tuple[FloatArray, FloatArray]:
 
 def image_offsets(kin: Kinematics, rig: StereoRig, q: FloatArray
                   ) -> tuple[FloatArray, FloatArray]:
-    """The task point's normalized image offsets (x / z, y / z in the cyclopean view) at q and
-    their derivative by the neck angles: (e (2,), De (2, n_neck) [1/rad])."""
+    """The task point's normalized image offsets at q and their derivative by the neck angles.
+
+    The offsets are x / z, y / z in the cyclopean view; returns (e (2,), De (2, n_neck) [1/rad]).
+    """
     mid, R = view_frame(rig)
     p, J = kin.position_jacobian(q)
     c = R.T @ (p - mid)

@@ -23,7 +23,6 @@ from pydrake.multibody.plant import (
 from pydrake.multibody.tree import PdControllerGains
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 
-from kinlearn.systems.actuation import CommandIntegrator, add_gravity_feedforward
 from kinlearn.icub.cameras import HeadCameras, add_head_cameras
 from kinlearn.icub.config import SceneConfig
 from kinlearn.icub.description import (
@@ -37,6 +36,7 @@ from kinlearn.icub.description import (
 )
 from kinlearn.learning.types import FloatArray
 from kinlearn.robots import Robot
+from kinlearn.systems.actuation import CommandIntegrator, add_gravity_feedforward
 
 PROBE_BALL = "probe_ball"
 

@@ -49,8 +49,11 @@ class LinearParams:
 def _step_or_keep(beta: FloatArray, P: FloatArray, u: FloatArray, y: FloatArray, *,
                   forgetting: float, trace_max: float | None = None,
                   eig_max: float = 0.0) -> bool:
-    """One RLS step on ``beta``, ``P`` in place; False, with both as they were, if the step
-    left an inf or NaN (a finite sample so large that it overflows)."""
+    """One RLS step on ``beta``, ``P`` in place.
+
+    False, with both as they were, if the step left an inf or NaN (a finite sample so large
+    that it overflows).
+    """
     beta0, P0 = beta.copy(), P.copy()
     with np.errstate(over="ignore", invalid="ignore"):   # an overflow is undone below
         rls_update(beta, P, u, y, forgetting=forgetting, trace_max=trace_max)

@@ -286,8 +286,9 @@ class RegressionSpec:
 
     def check_batch(self, X: FloatArray, Y: FloatArray,
                     owner: str = "regressor") -> tuple[FloatArray, FloatArray]:
-        """``(X, Y)`` as C-ordered float64 arrays (N, n_in) and (N, n_out), all finite; every
-        row is checked before the first is learned.
+        """``(X, Y)`` as C-ordered float64 arrays (N, n_in) and (N, n_out), all finite.
+
+        Every row is checked before the first is learned.
 
         Raises:
             kinlearn.errors.ShapeError: other shapes (a ``ValueError``).
