@@ -41,6 +41,43 @@ def test_task_maps_have_exact_jacobians(fd_jacobian):
             np.testing.assert_allclose(tm.jacobian(p), fd_jacobian(tm.map, p), atol=1e-6)
 
 
+def test_egocentric_distance_unit_scales_only_the_distance_row(fd_jacobian):
+    """d in cm: the distance and its Jacobian row are 100 times the metre ones, exactly (FD)."""
+    rng = np.random.default_rng(4)
+    metres, cm = Egocentric(), Egocentric(distance_unit=0.01)
+    for p in rng.normal(scale=0.5, size=(50, 3)):
+        np.testing.assert_allclose(cm.jacobian(p), fd_jacobian(cm.map, p), rtol=1e-6, atol=1e-5)
+        np.testing.assert_array_equal(cm.map(p)[:2], metres.map(p)[:2])
+        assert cm.map(p)[2] == pytest.approx(100 * metres.map(p)[2], rel=1e-14)
+        np.testing.assert_array_equal(cm.jacobian(p)[:2], metres.jacobian(p)[:2])
+        np.testing.assert_allclose(cm.jacobian(p)[2], 100 * metres.jacobian(p)[2], rtol=1e-14)
+    # the default unit is the unscaled map bit for bit (1.0 divides nothing)
+    p = np.array([0.2, -0.3, -0.4])
+    assert Egocentric(distance_unit=1.0).map(p).tobytes() == metres.map(p).tobytes()
+    robot = load_robot("arm7")
+    tk = TaskKinematics.of(robot, "egocentric", None, 0.01)
+    for q in _random_q(robot, 10, seed=5):
+        _, x, J = tk.task_jacobian(q)
+        np.testing.assert_allclose(J, fd_jacobian(tk.task, q), rtol=1e-6, atol=1e-5)
+
+
+@pytest.mark.parametrize("unit", [0.0, -1.0, float("nan"), float("inf")])
+def test_egocentric_distance_unit_must_be_a_positive_length(unit):
+    from kinlearn.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="distance_unit"):
+        Egocentric(distance_unit=unit)
+
+
+def test_cartesian_task_space_has_no_distance_unit():
+    from kinlearn.errors import ConfigError
+    from kinlearn.taskspace import make_task_map
+
+    assert isinstance(make_task_map("cartesian", None, 1.0), Cartesian)
+    with pytest.raises(ConfigError, match="egocentric task space only"):
+        make_task_map("cartesian", None, 0.01)
+
+
 def test_egocentric_coordinates_follow_thesis_eq_8_8():
     ego = Egocentric(viewpoint=(-0.15, 0.10, 0.0))
     # a point straight ahead (forward is -z) at the viewpoint's height: phi = psi = 0

@@ -110,6 +110,23 @@ def test_viewpoint_needs_three_finite_numbers(tmp_path):
         assert exc.field == "task_space.viewpoint"
 
 
+def test_distance_unit_is_a_positive_length_of_the_egocentric_space_only(tmp_path):
+    for unit in (0.0, -0.01, NAN):
+        msg, exc, path = _error(tmp_path, {"task_space.kind": "egocentric",
+                                           "task_space.distance_unit": unit})
+        assert str(path) in msg and "task_space.distance_unit must be a finite length > 0" in msg
+        assert exc.field == "task_space.distance_unit"
+    msg, exc, _ = _error(tmp_path, {"task_space.distance_unit": 0.01})   # a Cartesian scenario
+    assert "1.0 unless task_space.kind is egocentric" in msg
+    sc = load_scenario(str(_write(tmp_path, {"task_space.kind": "egocentric",
+                                             "task_space.distance_unit": 0.01}, "cm.yaml")))
+    tk = parts_of(sc, 0).tk
+    assert tk.task_map.distance_unit == 0.01
+    q = (tk.robot.lower + tk.robot.upper) / 2
+    p = tk.position(q)
+    assert tk.task(q)[2] == pytest.approx(100 * np.linalg.norm(p - np.array([-0.15, 0.10, 0.0])))
+
+
 def test_physics_time_step_must_divide_the_control_period(tmp_path):
     msg, exc, path = _error(tmp_path, {"plant.kind": "physics", "plant.time_step": 0.003})
     assert str(path) in msg and "plant.time_step must be dt / k for a whole k" in msg
@@ -230,6 +247,16 @@ def test_model_of_another_robot_or_viewpoint_is_rejected(tmp_path):
     msg, exc, _ = _error(tmp_path, {"learner.init_from": str(model),
                                     "task_space.kind": "egocentric"})
     assert "viewpoint [0.0, 0.0, 0.0]" in msg and exc.field == "task_space.viewpoint"
+    # the distance's unit: recorded since session 18; older egocentric headers are metres
+    cm = _model(tmp_path / "cm.npz", {**_extra("egocentric"), "distance_unit": 0.01})
+    msg, exc, _ = _error(tmp_path, {"learner.init_from": str(cm), "task_space.kind": "egocentric"})
+    assert "units of 0.01 m" in msg and exc.field == "task_space.distance_unit"
+    old = _model(tmp_path / "old.npz", _extra("egocentric"))
+    msg, exc, _ = _error(tmp_path, {"learner.init_from": str(old), "task_space.kind": "egocentric",
+                                    "task_space.distance_unit": 0.01})
+    assert "units of 1.0 m" in msg
+    load_scenario(str(_write(tmp_path, {"learner.init_from": str(cm), "task_space.kind":
+                                        "egocentric", "task_space.distance_unit": 0.01}, "ok.yaml")))
 
 
 def test_urdf_models_are_checked_on_their_chain(tmp_path):

@@ -146,9 +146,10 @@ class TaskKinematics:
 
     @classmethod
     def of(cls, robot: Robot, kind: str = "cartesian",
-           viewpoint: tuple[float, float, float] | None = None) -> TaskKinematics:
-        """Build from a robot and a task-space kind."""
-        return cls(Kinematics(robot), make_task_map(kind, viewpoint))
+           viewpoint: tuple[float, float, float] | None = None,
+           distance_unit: float | None = None) -> TaskKinematics:
+        """Build from a robot and a task-space kind (egocentric: viewpoint and distance unit)."""
+        return cls(Kinematics(robot), make_task_map(kind, viewpoint, distance_unit))
 
     def position(self, q: FloatArray) -> FloatArray:
         """Cartesian end-effector point [m]."""

@@ -52,12 +52,17 @@ class TaskSpaceConfig:
     """The controlled coordinates (thesis 8.5.6).
 
     Attributes:
-        kind: ``cartesian`` (x, y, z [m]) or ``egocentric`` (phi [rad], psi [rad], d [m]).
+        kind: ``cartesian`` (x, y, z [m]) or ``egocentric`` (phi [rad], psi [rad], d).
         viewpoint: egocentric viewpoint [m] in the robot frame: 3 finite numbers.
+        distance_unit: the unit of the egocentric distance d [m], > 0: 1 is metres (the
+            spec), 0.01 centimetres. It weighs d against the two angles in the controller,
+            the learners and the metrics. Egocentric only (1 with ``cartesian``). The velocity
+            profile (``protocol.v_max``, ``accel``) is in these units too.
     """
 
     kind: str = "cartesian"
     viewpoint: list[float] = field(default_factory=lambda: [-0.15, 0.10, 0.0])
+    distance_unit: float = 1.0
 
 
 @dataclass
@@ -543,6 +548,14 @@ def _check_values(sc: Scenario, source: str) -> None:
     vp = sc.task_space.viewpoint
     if len(vp) != 3 or not all(math.isfinite(v) for v in vp):
         raise _bad(source, "task_space.viewpoint", vp, "3 finite numbers [x, y, z] in m")
+    unit = sc.task_space.distance_unit
+    if not (math.isfinite(unit) and unit > 0):
+        raise _bad(source, "task_space.distance_unit", unit, "a finite length > 0 [m]",
+                   "1 for metres, 0.01 for centimetres")
+    if sc.task_space.kind != "egocentric" and unit != 1.0:
+        raise _bad(source, "task_space.distance_unit", unit,
+                   "1.0 unless task_space.kind is egocentric",
+                   f"the {sc.task_space.kind} task space is in m")
     if sc.name in (".", "..") or any(c in "/\\" or ord(c) < 32 for c in sc.name):
         raise _bad(source, "name", sc.name, "a folder name (no '/', '\\', '.' or '..')",
                    "it names the results folder results/<name>")
@@ -772,6 +785,15 @@ def check_model_header(sc: Scenario, header: dict[str, Any], model: str, source:
                               f"task_space.viewpoint = {list(sc.task_space.viewpoint)}",
                               source=source or model, field="task_space.viewpoint",
                               value=list(sc.task_space.viewpoint), expected=str(vp))
+    if sc.task_space.kind == "egocentric" and extra.get("task_space") == "egocentric":
+        unit = float(extra.get("distance_unit", 1.0))   # older headers: metres
+        if unit != sc.task_space.distance_unit:
+            raise ConfigError(f"{where}learner.init_from = {model!r} was learned with the "
+                              f"egocentric distance in units of {unit} m (its header), but the "
+                              f"scenario has task_space.distance_unit = "
+                              f"{sc.task_space.distance_unit}", source=source or model,
+                              field="task_space.distance_unit",
+                              value=sc.task_space.distance_unit, expected=str(unit))
 
 
 def check_init_from(sc: Scenario, *, source: str = "") -> None:

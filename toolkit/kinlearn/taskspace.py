@@ -113,25 +113,42 @@ class Cartesian:
 
 @dataclass(frozen=True)
 class Egocentric:
-    """Thesis eq. 8.8: horizontal angle phi [rad], vertical angle psi [rad], distance d [m].
+    """Thesis eq. 8.8: horizontal angle phi [rad], vertical angle psi [rad], distance d.
 
     With p' = p - viewpoint: phi = atan2(-p'_x, -p'_z), psi = atan2(p'_y, sqrt(p'_x^2 + p'_z^2))
-    (equal to sign(p'_y) arccos(sqrt(p'_x^2 + p'_z^2) / d)), d = |p'|.
+    (equal to sign(p'_y) arccos(sqrt(p'_x^2 + p'_z^2) / d)), d = |p'| / distance_unit.
+
+    ``distance_unit`` [m] is the unit d is counted in: 1 (the default) is metres, 0.01
+    centimetres. The space mixes angles and a distance, so the unit weighs the distance against
+    the angles in the controller's direction, the learners' errors and the metrics
+    (docs/results.md, "The thesis' skip rule, and the unit of the egocentric distance"). With
+    the default every value is bit for bit the unscaled one.
     """
 
     viewpoint: tuple[float, float, float] = DEFAULT_VIEWPOINT
+    distance_unit: float = 1.0
     name: str = "egocentric"
     dim: int = 3
     periodic: tuple[bool, ...] = (True, False, False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "_vp", np.asarray(self.viewpoint, dtype=float))
+        unit = float(self.distance_unit)
+        if not (math.isfinite(unit) and unit > 0):
+            raise ConfigError(f"task_space.distance_unit = {self.distance_unit!r}: expected a "
+                              "finite length > 0 [m] (1 for metres, 0.01 for centimetres)",
+                              field="task_space.distance_unit", value=self.distance_unit,
+                              expected="> 0 [m]")
+        object.__setattr__(self, "_unit", unit)
 
     def map(self, p: FloatArray) -> FloatArray:
         """(phi, psi, d) of point p."""
         px, py, pz = (np.asarray(p, dtype=float) - self._vp).tolist()
         r = float(np.hypot(px, pz))  # libm hypot, as before (math.hypot rounds differently)
-        return np.array([math.atan2(-px, -pz), math.atan2(py, r), math.sqrt(r * r + py * py)])
+        d = math.sqrt(r * r + py * py)
+        if self._unit != 1.0:
+            d /= self._unit
+        return np.array([math.atan2(-px, -pz), math.atan2(py, r), d])
 
     def jacobian(self, p: FloatArray) -> FloatArray:
         """Analytic derivative of (phi, psi, d) by p, shape (3, 3)."""
@@ -140,10 +157,14 @@ class Egocentric:
         r = math.sqrt(r2)
         d2 = r2 + py * py
         d = math.sqrt(d2)
+        if self._unit != 1.0:
+            d_row = [px / d / self._unit, py / d / self._unit, pz / d / self._unit]
+        else:
+            d_row = [px / d, py / d, pz / d]
         return np.array([
             [pz / r2, 0.0, -px / r2],
             [-py * px / (r * d2), r / d2, -py * pz / (r * d2)],
-            [px / d, py / d, pz / d],
+            d_row,
         ])
 
     def compose(self, p: FloatArray, J_pos: FloatArray) -> FloatArray:
@@ -151,15 +172,27 @@ class Egocentric:
         return self.jacobian(p) @ J_pos
 
 
-def make_task_map(kind: str, viewpoint: tuple[float, float, float] | None = None) -> TaskMap:
-    """A task map by name: ``cartesian`` or ``egocentric`` (with an optional viewpoint [m])."""
+def make_task_map(kind: str, viewpoint: tuple[float, float, float] | None = None,
+                  distance_unit: float | None = None) -> TaskMap:
+    """A task map by name: ``cartesian`` or ``egocentric``.
+
+    The egocentric map takes an optional viewpoint [m] and the unit of its distance [m]
+    (default 1: metres); the Cartesian map takes neither (a distance unit other than 1 is an
+    error).
+    """
     if kind == "cartesian":
+        if distance_unit is not None and float(distance_unit) != 1.0:
+            raise ConfigError(f"task_space.distance_unit = {distance_unit!r} applies to the "
+                              "egocentric task space only; the Cartesian one is in m",
+                              field="task_space.distance_unit", value=distance_unit,
+                              expected="1.0 with task_space.kind cartesian")
         return Cartesian()
     if kind == "egocentric":
         vp = DEFAULT_VIEWPOINT if viewpoint is None else tuple(float(v) for v in viewpoint)
         if len(vp) != 3:
             raise ConfigError(f"task_space.viewpoint needs 3 values, got {viewpoint!r}",
                               field="task_space.viewpoint", value=viewpoint, expected="[x, y, z]")
-        return Egocentric(viewpoint=vp)  # type: ignore[arg-type]
+        unit = 1.0 if distance_unit is None else distance_unit
+        return Egocentric(viewpoint=vp, distance_unit=unit)  # type: ignore[arg-type]
     raise ConfigError(f"unknown task_space.kind {kind!r}; expected 'cartesian' or 'egocentric'",
                       field="task_space.kind", value=kind, expected="cartesian | egocentric")

@@ -106,7 +106,9 @@ def validate_model(path: str | Path, *, robot: str | None = None, task_space: st
         r = servo_robot()
     else:
         r = load_robot(robot_name)
-    tk = TaskKinematics.of(r, kind, tuple(extra["viewpoint"]) if "viewpoint" in extra else None)
+    unit = extra.get("distance_unit") if kind == "egocentric" else None
+    tk = TaskKinematics.of(r, kind, tuple(extra["viewpoint"]) if "viewpoint" in extra else None,
+                           unit)
     model = load(path)
     _check_spec(path, model.spec, r, tk.dim, kind)
     rng = np.random.default_rng(seed)

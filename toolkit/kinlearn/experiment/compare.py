@@ -155,7 +155,9 @@ def _task_space(data: dict[str, Any]) -> str | None:
     ts = _section(data, "task_space")
     kind = ts.get("kind")
     if kind == "egocentric" and ts.get("viewpoint") is not None:
-        return f"egocentric, viewpoint {ts['viewpoint']}"
+        unit = ts.get("distance_unit", 1.0)
+        return f"egocentric, viewpoint {ts['viewpoint']}" + (
+            "" if unit in (None, 1.0) else f", distance in units of {unit} m")
     return None if kind is None else str(kind)
 
 

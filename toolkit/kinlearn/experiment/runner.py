@@ -67,7 +67,8 @@ def execute_run(sc_dict: dict[str, Any], index: int, out: str, queue: Any = None
     if learner is not None:
         save(learner, folder / "model.npz", extra={
             **model_robot_fields(sc), "task_space": sc.task_space.kind,
-            "viewpoint": list(sc.task_space.viewpoint), "scenario": sc.name, "seed": seed})
+            "viewpoint": list(sc.task_space.viewpoint),
+            "distance_unit": sc.task_space.distance_unit, "scenario": sc.name, "seed": seed})
     result = {"seed": seed, "index": index, "final": res.final, "wall_s": wall,
               "control_steps": res.control_steps, "controller_stats": res.stats}
     write_json(folder / "result.json", result)

@@ -34,7 +34,8 @@ def robot_of(sc: Scenario) -> Robot:
 def task_kinematics_of(sc: Scenario, robot: Robot | None = None) -> TaskKinematics:
     """Pinocchio kinematics composed with the scenario's task map."""
     robot = robot or robot_of(sc)
-    return TaskKinematics.of(robot, sc.task_space.kind, tuple(sc.task_space.viewpoint))
+    ts = sc.task_space
+    return TaskKinematics.of(robot, ts.kind, tuple(ts.viewpoint), ts.distance_unit)
 
 
 def controller_of(sc: Scenario, robot: Robot,  # noqa: ANN201 - a kinlearn.control controller
