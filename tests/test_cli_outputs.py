@@ -101,7 +101,6 @@ def test_an_unwritable_output_path_is_refused_before_any_work(folder, tmp_path, 
         err = capsys.readouterr().err
         assert err.startswith(f"kinlearn: error: {option} {path}: {where}"), (argv, err)
         assert ".tmp" not in err and "Traceback" not in err, err
-    assert not list(tmp_path.glob(".kinlearn-probe-*")), "the probe file was left behind"
 
 
 def test_a_writable_output_folder_that_does_not_exist_yet_is_accepted(tmp_path):

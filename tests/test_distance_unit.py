@@ -50,12 +50,19 @@ def test_a_retest_of_the_folder_keeps_the_unit(cm_run, tmp_path):
     assert row["jac_err"] == pytest.approx(final["jac_err"], abs=1e-12)
 
 
-def test_the_analytic_jacobian_reaches_every_goal_in_cm_at_the_calibrated_speed(tmp_path):
-    """v_max 4 units/s in cm: the analytic J's mean steps match the metre space's (docs)."""
-    out = tmp_path / "ana"
+def _analytic_test(out, *options):
     assert main(["run", "arm7-egocentric-analytic", "--runs", "1", "--out", str(out),
-                 "--set", "protocol.train_steps=0", "--set", "protocol.test_tasks=20",
-                 "--set", "protocol.v_max=4", "--set", "protocol.accel=8", "--no-progress",
-                 *CM]) == 0
-    final = json.loads((out / "runs/000/result.json").read_text())["final"]
-    assert final["gr"] == 100.0 and final["pe"] > 99.0
+                 "--set", "protocol.train_steps=0", "--no-progress", *options]) == 0
+    return json.loads((out / "runs/000/result.json").read_text())["final"]
+
+
+def test_the_velocity_profile_is_in_the_units_of_the_task_space(tmp_path):
+    """docs/results.md (session 18): in cm, v_max 0.3 is 0.3 cm/s along d and misses goals;
+    v_max 4 (accel 8) gives the analytic J the metre space's mean steps per task (12.4 / 12.5)."""
+    metres = _analytic_test(tmp_path / "m")
+    slow = _analytic_test(tmp_path / "slow", *CM)
+    cm = _analytic_test(tmp_path / "cm", *CM, "--set", "protocol.v_max=4",
+                        "--set", "protocol.accel=8")
+    assert metres["gr"] == 100.0 and cm["gr"] == 100.0 and cm["pe"] > 99.0
+    assert slow["gr"] < 60.0
+    assert cm["steps"] == pytest.approx(metres["steps"], abs=0.5)

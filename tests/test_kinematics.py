@@ -1,5 +1,7 @@
 """Ground truth: Pinocchio against finite differences and against Drake, for every catalog robot."""
 
+import math
+
 import numpy as np
 import pytest
 from kinlearn.kinematics import Kinematics, TaskKinematics
@@ -51,9 +53,20 @@ def test_egocentric_distance_unit_scales_only_the_distance_row(fd_jacobian):
         assert cm.map(p)[2] == pytest.approx(100 * metres.map(p)[2], rel=1e-14)
         np.testing.assert_array_equal(cm.jacobian(p)[:2], metres.jacobian(p)[:2])
         np.testing.assert_allclose(cm.jacobian(p)[2], 100 * metres.jacobian(p)[2], rtol=1e-14)
-    # the default unit is the unscaled map bit for bit (1.0 divides nothing)
-    p = np.array([0.2, -0.3, -0.4])
-    assert Egocentric(distance_unit=1.0).map(p).tobytes() == metres.map(p).tobytes()
+    # the default unit is the arithmetic of the map before the unit existed, bit for bit
+    vp = np.array([-0.15, 0.10, 0.0])
+    for p in rng.normal(scale=0.5, size=(50, 3)):
+        px, py, pz = (p - vp).tolist()
+        r = float(np.hypot(px, pz))
+        x_before = np.array([math.atan2(-px, -pz), math.atan2(py, r), math.sqrt(r * r + py * py)])
+        r2 = px * px + pz * pz
+        r, d2 = math.sqrt(r2), r2 + py * py
+        d = math.sqrt(d2)
+        J_before = np.array([[pz / r2, 0.0, -px / r2],
+                             [-py * px / (r * d2), r / d2, -py * pz / (r * d2)],
+                             [px / d, py / d, pz / d]])
+        assert metres.map(p).tobytes() == x_before.tobytes()
+        assert metres.jacobian(p).tobytes() == J_before.tobytes()
     robot = load_robot("arm7")
     tk = TaskKinematics.of(robot, "egocentric", None, 0.01)
     for q in _random_q(robot, 10, seed=5):

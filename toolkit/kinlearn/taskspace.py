@@ -126,10 +126,10 @@ class Egocentric:
     """
 
     viewpoint: tuple[float, float, float] = DEFAULT_VIEWPOINT
-    distance_unit: float = 1.0
     name: str = "egocentric"
     dim: int = 3
     periodic: tuple[bool, ...] = (True, False, False)
+    distance_unit: float = 1.0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "_vp", np.asarray(self.viewpoint, dtype=float))

@@ -117,7 +117,9 @@ def validate_model(path: str | Path, *, robot: str | None = None, task_space: st
     errs, dir_errs = errors_at(model.jacobian, tk.jacobian,
                                rng.uniform(*inner, size=(n, r.n_joints)))
     return {"model": str(path), "learner": header["plugin"], "robot": robot_name,
-            "task_space": kind, "n_rfs": model.n_rfs, "test_postures": n,
+            "task_space": kind,
+            **({"distance_unit": tk.task_map.distance_unit} if kind == "egocentric" else {}),
+            "n_rfs": model.n_rfs, "test_postures": n,
             "jac_err_mean": float(errs.mean()), "jac_err_median": float(np.median(errs)),
             "jac_err_q90": float(np.percentile(errs, 90)),
             "dir_err_deg_mean": float(dir_errs.mean()),

@@ -7,8 +7,8 @@ the distance's unit. For every saved model of a folder this replays the test tas
 ``kinlearn.control.reach`` and the run's test controller (the unscaled figures must equal the
 recorded ones, and are checked), then measures the same paths with the task coordinates
 scaled by diag(1, 1, s): s = 100 is the distance in cm, s < 1 weighs the angles more. The
-controller is unchanged by s. Used in docs/results.md, "The thesis' skip rule and the
-metric's distance unit".
+controller is unchanged by s. Used in docs/results.md, "The thesis' skip rule, and the unit
+of the egocentric distance (session 18)"; the JSON it writes is keyed by the folders as given.
 """
 
 from __future__ import annotations

@@ -143,7 +143,8 @@ def _refuse_other_experiments(names: list[str], paths: list[Path],
 def _robot(data: dict[str, Any]) -> str | None:
     """The robot of a scenario as text: its URDF or catalog name, and its own chain if any."""
     robot = _section(data, "robot")
-    what = robot.get("urdf") or robot.get("name")
+    urdf = robot.get("urdf")
+    what = str(Path(urdf).resolve()) if urdf else robot.get("name")   # old folders: relative
     if what is None:
         return None
     chain = [f"{k} {robot[k]!r}" for k in ("joints", "ee_frame") if robot.get(k) is not None]

@@ -52,7 +52,7 @@ def saved_models(results: Path) -> list[tuple[int, Path]]:
 
 def with_params(model: Path, params: dict[str, Any], out: Path) -> Path:
     """Write ``model`` rebuilt with ``params`` changed (its learned state kept) to ``out``."""
-    from kinlearn.learning import create, load, save
+    from kinlearn.learning import create, load, read_header, save
     from kinlearn.learning.params import params_to_dict
 
     learner = load(model)
@@ -66,7 +66,7 @@ def with_params(model: Path, params: dict[str, Any], out: Path) -> Path:
     except (KeyError, ValueError) as exc:
         raise ConfigError(f"{model}: the saved state does not fit --learner-set {params}: {exc}",
                           source=str(model), field="learner_params", value=params) from exc
-    save(rebuilt, out)
+    save(rebuilt, out, extra=read_header(model).get("extra"))   # robot, task space, units
     return out
 
 
