@@ -8,8 +8,6 @@ import sys
 import time
 from pathlib import Path
 
-from kinlearn.cli_util import parse_overrides
-
 DEMO_SCENARIOS = ("arm7-cartesian-analytic", "arm7-cartesian-linear", "arm7-cartesian-rbfn")
 """The shipped scenarios the demo runs, in its table's order."""
 
@@ -28,7 +26,7 @@ def describe() -> str:
 
 def demo_command(args: argparse.Namespace) -> int:
     """``kinlearn demo``: short versions of the main scenarios, one comparison table."""
-    from kinlearn.experiment.runner import run_scenario
+    from kinlearn.experiment.runner import command_overrides, run_scenario
     from kinlearn.learning import discover
     from kinlearn.scenario import load_scenario
 
@@ -38,14 +36,7 @@ def demo_command(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     sc = None
     for name in DEMO_SCENARIOS:
-        overrides = {**DEMO_SETTINGS, **parse_overrides(args.set)}
-        if args.runs is not None:
-            overrides["runs"] = args.runs
-        if args.seed is not None:
-            overrides["seed"] = args.seed
-        if getattr(args, "engine", None):
-            overrides["engine"] = args.engine
-        sc = load_scenario(name, overrides)
+        sc = load_scenario(name, command_overrides(args, DEMO_SETTINGS))
         if sc.learner.name != "analytic" and sc.learner.name not in installed:
             print(f"demo: skipping {name}: learner {sc.learner.name!r} is not installed",
                   file=sys.stderr)

@@ -433,14 +433,24 @@ def _as_dict(sc: Scenario) -> dict[str, Any]:
     return scenario_to_dict(sc)
 
 
-def _resolve(args: argparse.Namespace, name: str) -> tuple[Scenario, Path]:
-    overrides = parse_overrides(args.set)
+def command_overrides(args: argparse.Namespace,
+                      base: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The dotted overrides of a run command (later ones win).
+
+    In order: ``base``, then ``--set``, ``--runs``, ``--seed`` and ``--engine``.
+    """
+    overrides = {**(base or {}), **parse_overrides(args.set)}
     if args.runs is not None:
         overrides["runs"] = args.runs
     if args.seed is not None:
         overrides["seed"] = args.seed
     if getattr(args, "engine", None):
         overrides["engine"] = args.engine
+    return overrides
+
+
+def _resolve(args: argparse.Namespace, name: str) -> tuple[Scenario, Path]:
+    overrides = command_overrides(args)
     sc = load_scenario(name, overrides)
     setter = given_by(overrides, "learner.name")
     require_plugin(sc, f"--set {setter}" if setter else str(find_scenario(name)))
