@@ -21,6 +21,7 @@ from kinlearn.errors import ConfigError, UnknownNameError
 from kinlearn.learning.params import _matches
 from kinlearn.resources import scenarios_dir
 from kinlearn.robots import catalog_names
+from kinlearn.taskspace import TASK_SPACES
 
 
 @dataclass
@@ -239,7 +240,7 @@ class Scenario:
 
 
 _CHOICES = {
-    "task_space.kind": ("cartesian", "egocentric"),
+    "task_space.kind": TASK_SPACES,
     "controller.kind": ("svd", "qp"),
     "controller.secondary": ("center", "posture", "none"),
     "plant.kind": ("kinematic", "physics"),
@@ -425,18 +426,17 @@ def given_by(overrides: dict[str, Any] | None, key: str) -> str | None:
 
 
 def _absolute_paths(sc: Scenario) -> Scenario:
-    """``learner.init_from`` and ``robot.urdf`` still relative, made absolute.
+    """The file paths of :data:`_FILE_PATHS` still relative, made absolute.
 
     Against the current directory, so that a results folder's scenario.yaml names the same
     files from anywhere.
     """
-    init, urdf = sc.learner.init_from, sc.robot.urdf
-    if init and not Path(init).is_absolute():
-        sc = dataclasses.replace(sc, learner=dataclasses.replace(
-            sc.learner, init_from=str(Path(init).resolve())))
-    if urdf and not Path(urdf).is_absolute():
-        sc = dataclasses.replace(sc, robot=dataclasses.replace(
-            sc.robot, urdf=str(Path(urdf).resolve())))
+    for section, key in _FILE_PATHS:
+        part = getattr(sc, section)
+        value = getattr(part, key)
+        if value and not Path(value).is_absolute():
+            sc = dataclasses.replace(sc, **{section: dataclasses.replace(
+                part, **{key: str(Path(value).resolve())})})
     return sc
 
 

@@ -11,6 +11,9 @@ import numpy as np
 from kinlearn.errors import ConfigError
 from kinlearn.learning.types import FloatArray
 
+TASK_SPACES = ("cartesian", "egocentric")
+"""The task-space kinds :func:`make_task_map` builds."""
+
 DEFAULT_VIEWPOINT = (-0.15, 0.10, 0.0)
 """Egocentric viewpoint [m]: 0.15 m left of and 0.10 m above the shoulder (thesis 8.5.6)."""
 
@@ -195,4 +198,4 @@ def make_task_map(kind: str, viewpoint: tuple[float, float, float] | None = None
         unit = 1.0 if distance_unit is None else distance_unit
         return Egocentric(viewpoint=vp, distance_unit=unit)  # type: ignore[arg-type]
     raise ConfigError(f"unknown task_space.kind {kind!r}; expected 'cartesian' or 'egocentric'",
-                      field="task_space.kind", value=kind, expected="cartesian | egocentric")
+                      field="task_space.kind", value=kind, expected=" | ".join(TASK_SPACES))

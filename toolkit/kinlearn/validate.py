@@ -12,15 +12,13 @@ from kinlearn.jacobian_metrics import errors_at
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.learning import LearnerSpec, load, read_header
 from kinlearn.robots import Robot, catalog_chain, catalog_names, from_urdf, load_robot
+from kinlearn.taskspace import TASK_SPACES
 
 REGION_ARM = "joint box shrunk by 10% per side (where the arm's tasks are generated)"
 REGION_SERVO = ("joint box shrunk by 10% per side; the iCub experiment trains only near its home "
                 "posture (home +- protocol.walk_box of each arm range, the neck aimed at the "
                 "ball), so most of these postures were never trained: not comparable to a "
                 "run's jac_err")
-
-TASK_SPACES = ("cartesian", "egocentric")
-
 
 def _check_spec(path: str | Path, spec: LearnerSpec, robot: Robot, n_task: int,
                 kind: str) -> None:

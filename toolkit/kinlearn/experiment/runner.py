@@ -433,18 +433,18 @@ def _as_dict(sc: Scenario) -> dict[str, Any]:
     return scenario_to_dict(sc)
 
 
-def command_overrides(args: argparse.Namespace,
-                      base: dict[str, Any] | None = None) -> dict[str, Any]:
+def command_overrides(args: argparse.Namespace, base: dict[str, Any] | None = None, *,
+                      engine: bool = True) -> dict[str, Any]:
     """The dotted overrides of a run command (later ones win).
 
-    In order: ``base``, then ``--set``, ``--runs``, ``--seed`` and ``--engine``.
+    In order: ``base``, then ``--set``, ``--runs``, ``--seed`` and (if ``engine``) ``--engine``.
     """
     overrides = {**(base or {}), **parse_overrides(args.set)}
     if args.runs is not None:
         overrides["runs"] = args.runs
     if args.seed is not None:
         overrides["seed"] = args.seed
-    if getattr(args, "engine", None):
+    if engine and getattr(args, "engine", None):
         overrides["engine"] = args.engine
     return overrides
 
@@ -474,7 +474,7 @@ def print_table(summary: dict[str, Any], title: str = "") -> None:
 
 def run_command(args: argparse.Namespace) -> int:
     """``kinlearn run SCENARIO``."""
-    from kinlearn.scenario import find_scenario, read_yaml
+    from kinlearn.scenario import read_yaml
 
     raw = read_yaml(find_scenario(args.scenario))
     if raw.get("experiment") == "icub-visual-servoing":
@@ -484,11 +484,7 @@ def run_command(args: argparse.Namespace) -> int:
             print("kinlearn: --engine ignored: every iCub run is its Drake diagram (its "
                   "physics, cameras and servo loop)", file=sys.stderr)
 
-        overrides = parse_overrides(args.set)
-        if args.runs is not None:
-            overrides["runs"] = args.runs
-        if args.seed is not None:
-            overrides["seed"] = args.seed
+        overrides = command_overrides(args, engine=False)
         out = Path(args.out) if args.out else Path("results") / Path(args.scenario).stem
         try:
             summary = icub_run(str(find_scenario(args.scenario)), out, overrides,

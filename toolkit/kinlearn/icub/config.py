@@ -339,16 +339,6 @@ def _coerce(value: Any, tp: Any, dotted: str, source: str) -> Any:
     return value
 
 
-def _unknown_key(key: Any, names: list[str], value: Any, source: str, prefix: str,
-                 ) -> ConfigError:
-    dotted = f"{prefix}.{key}" if prefix else str(key)
-    close = difflib.get_close_matches(str(key), names, n=1)
-    hint = f" (did you mean {close[0]!r}?)" if close else ""
-    return ConfigError(f"{source}: unknown key {dotted!r}{hint}; valid keys"
-                       f"{' of ' + prefix if prefix else ''}: {', '.join(names)}",
-                       source=source, field=dotted, value=value, expected=", ".join(names))
-
-
 def _check_keys(cls: type, data: Any, source: str, prefix: str) -> None:
     """Refuse a key of ``data`` (or of its sections) that is not a field of ``cls``.
 
@@ -360,24 +350,28 @@ def _check_keys(cls: type, data: Any, source: str, prefix: str) -> None:
     hints = typing.get_type_hints(cls)
     names = [f.name for f in dataclasses.fields(cls)]
     for key, value in data.items():
+        dotted = f"{prefix}.{key}" if prefix else str(key)
         if key not in names:
-            raise _unknown_key(key, names, value, source, prefix)
+            close = difflib.get_close_matches(str(key), names, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise ConfigError(f"{source}: unknown key {dotted!r}{hint}; valid keys"
+                              f"{' of ' + prefix if prefix else ''}: {', '.join(names)}",
+                              source=source, field=dotted, value=value,
+                              expected=", ".join(names))
         if dataclasses.is_dataclass(hints[key]):
-            _check_keys(hints[key], value, source, f"{prefix}.{key}" if prefix else str(key))
+            _check_keys(hints[key], value, source, dotted)
 
 
 def _build(cls: type, data: Any, source: str, prefix: str) -> Any:
+    """``cls`` from ``data``, every value coerced and checked (its keys: :func:`_check_keys`)."""
     if not isinstance(data, dict):
         raise ConfigError(f"{source}: {prefix or 'the scenario'} must be a mapping, got "
                           f"{data!r}", source=source, field=prefix, value=data,
                           expected="a mapping")
     hints = typing.get_type_hints(cls)
-    names = [f.name for f in dataclasses.fields(cls)]
     kwargs = {}
     for key, value in data.items():
         dotted = f"{prefix}.{key}" if prefix else str(key)
-        if key not in names:
-            raise _unknown_key(key, names, value, source, prefix)
         tp = hints[key]
         if dataclasses.is_dataclass(tp):
             kwargs[key] = _build(tp, value, source, dotted)

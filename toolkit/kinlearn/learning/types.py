@@ -45,6 +45,21 @@ def _bounded(v: FloatArray) -> bool:  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
+def _far_joint(q: FloatArray, lower: FloatArray,
+               upper: FloatArray) -> int:  # pragma: no cover - compiled
+    """The first joint not within one joint range of the joint box (NaN too), else -1.
+
+    The box widened by its range on each side, (lower - range, upper + range): no model was
+    learned beyond it (a sample or query from another robot, or a unit error).
+    """
+    for i in range(q.shape[0]):
+        r = upper[i] - lower[i]
+        if not (lower[i] - r <= q[i] <= upper[i] + r):   # also True for NaN
+            return i
+    return -1
+
+
+@numba.njit(cache=True)
 def _sample_fault(q: FloatArray, dq: FloatArray, x: FloatArray, dx: FloatArray,
                   lower: FloatArray, upper: FloatArray) -> int:  # pragma: no cover - compiled
     """What is wrong with a sample, as a code.
@@ -56,11 +71,8 @@ def _sample_fault(q: FloatArray, dq: FloatArray, x: FloatArray, dx: FloatArray,
         return 1
     if not (_bounded(q) and _bounded(dq) and _bounded(x) and _bounded(dx)):
         return 2
-    for i in range(q.shape[0]):
-        r = upper[i] - lower[i]
-        if q[i] < lower[i] - r or q[i] > upper[i] + r:
-            return 3 + i
-    return 0
+    i = _far_joint(q, lower, upper)
+    return 0 if i < 0 else 3 + i
 
 
 def check_sample(sample: Sample, spec: LearnerSpec, owner: str = "learner") -> None:
@@ -90,21 +102,6 @@ def check_sample(sample: Sample, spec: LearnerSpec, owner: str = "learner") -> N
     raise SampleError(f"{owner}: sample refused ({why}), the model is unchanged: {sample}")
 
 
-@numba.njit(cache=True)
-def _query_fault(q: FloatArray, lower: FloatArray,
-                 upper: FloatArray) -> int:  # pragma: no cover - compiled
-    """-1 if q is fine for a Jacobian query, else the index of the first bad joint.
-
-    A joint is bad if it is not finite or lies further than one joint range outside the joint
-    box (the rule :func:`check_sample` uses).
-    """
-    for i in range(q.shape[0]):
-        r = upper[i] - lower[i]
-        if not (lower[i] - r <= q[i] <= upper[i] + r):   # also True for NaN
-            return i
-    return -1
-
-
 def check_query(q: FloatArray, spec: LearnerSpec, owner: str = "learner") -> None:
     """Refuse a Jacobian query at a non-finite q, or one far outside the spec's limits.
 
@@ -115,7 +112,7 @@ def check_query(q: FloatArray, spec: LearnerSpec, owner: str = "learner") -> Non
     Raises:
         kinlearn.errors.NotWithinLimitsError: naming the joint (``q[i]``), its value and limits.
     """
-    i = _query_fault(q, spec.lower_array, spec.upper_array)
+    i = _far_joint(q, spec.lower_array, spec.upper_array)
     if i < 0:
         return
     raise NotWithinLimitsError(f"q[{i}]", float(q[i]), spec.joint_lower[i], spec.joint_upper[i],
