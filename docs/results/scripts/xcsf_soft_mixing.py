@@ -1,0 +1,110 @@
+"""XCSF test paths with the RFs' hard borders softened at query time: do the J jumps cost PE.
+
+python docs/results/scripts/xcsf_soft_mixing.py RESULTS_DIR OUT.json
+
+Along a test path XCSF's Jacobian is piecewise constant: it jumps when an RF enters or leaves
+the match set (docs/results/xcsf.md, "How the learned Jacobian changes along the test paths").
+This replays every saved model's test tasks (learning off, the run's test controller) three
+times: with the plugin's own query (the fitness-weighted mean over the matching RFs with at
+least 2n samples; the replay must give the recorded AE, and is checked), and with the weight of
+each such RF multiplied by (1 - d^2)^p, d^2 its ellipsoidal distance to the query, p = 1 and
+2. That weight falls to 0 at the RF's border, so J is continuous along the path; the RFs, their
+fitness and their local models are unchanged. Where no RF qualifies the plugin's own query
+(closest-classifier fallback) is used. Reads the population through the plugin's object
+(``model.impl.core.pop``): a diagnosis of this plugin, not public API.
+"""
+
+from __future__ import annotations
+
+import glob
+import json
+import sys
+from collections.abc import Callable
+
+import numpy as np
+from kinlearn.control import reach
+from kinlearn.experiment.setup import parts_of
+from kinlearn.learning import load
+from kinlearn.metrics import task_metrics
+from kinlearn.scenario import load_scenario
+
+POWERS = (None, 1.0, 2.0)   # None: the plugin's own query
+
+
+def soft_query(model, power: float) -> Callable[[np.ndarray], np.ndarray]:
+    """J(q) with each qualifying RF's fitness weight times (1 - d^2)^power."""
+    impl = model.impl
+    core = impl.core
+    size, n = core.n_rfs, core.n
+    pop = core.pop
+    tri = np.asarray(pop.tri[:size])
+    center = np.asarray(pop.center[:size])
+    rows = np.zeros((size, n, n))       # the packed upper triangle, unpacked
+    p = 0
+    for r in range(n):
+        for col in range(r, n):
+            rows[:, r, col] = tri[:, p]
+            p += 1
+    fit = np.asarray(pop.fit[:size])
+    beta = np.asarray(pop.beta[:size])            # (size, n, k): dx ~= beta^T dq
+    qualifies = np.asarray(pop.exp[:size]) >= impl._min_exp
+    lo, scale = impl._lo, impl._scale
+
+    def jacobian(q: np.ndarray) -> np.ndarray:
+        z = np.einsum("jrc,jc->jr", rows, (np.asarray(q) - lo) * scale - center)
+        d2 = np.einsum("jr,jr->j", z, z)
+        w = np.where(qualifies & (d2 <= 1.0), fit * np.clip(1.0 - d2, 0.0, None) ** power, 0.0)
+        total = w.sum()
+        if total <= 0.0:
+            return model.jacobian(q)
+        return np.einsum("j,jdk->kd", w, beta) / total
+
+    return jacobian
+
+
+def replay(folder: str) -> list[dict[str, list[float]]]:
+    """Per model and query: [GR %, PE %, AE deg] on the run's test set."""
+    sc = load_scenario(f"{folder}/scenario.yaml")
+    parts = parts_of(sc, 0)
+    controller = parts.test_controller or parts.controller
+    periodic = parts.tk.task_map.periodic
+    per_model = []
+    for path in sorted(glob.glob(f"{folder}/runs/*/model.npz")):
+        model = load(path)
+        with open(path.replace("model.npz", "result.json"), encoding="utf-8") as f:
+            recorded = json.load(f)["final"]
+        row = {}
+        for power in POWERS:
+            jac = model.jacobian if power is None else soft_query(model, power)
+            ms = []
+            for task in parts.test_tasks:
+                r = reach(parts.tk, jac, controller, task.q_start, task, dt=sc.plant.dt,
+                          step_limit=sc.protocol.step_limit,
+                          goal_threshold=sc.protocol.goal_threshold)
+                ms.append(task_metrics(r.x, r.reached, r.steps, np.asarray(task.x_target),
+                                       periodic))
+            row[str(power)] = [float(np.mean([m[k] for m in ms])) for k in ("gr", "pe", "ae_deg")]
+        if not np.isclose(row["None"][2], recorded["ae_deg"], rtol=0, atol=1e-9):
+            raise SystemExit(f"{path}: replayed AE {row['None'][2]} != recorded {recorded['ae_deg']}")
+        print(path, row, flush=True)
+        per_model.append(row)
+    return per_model
+
+
+if __name__ == "__main__":
+    folder, out = sys.argv[1], sys.argv[2]
+    per_model = replay(folder)
+    base = np.array([m["None"] for m in per_model])
+    summary = {}
+    for power in POWERS:
+        a = np.array([m[str(power)] for m in per_model])
+        summary[str(power)] = {"median_pe": float(np.median(a[:, 1])),
+                               "median_ae_deg": float(np.median(a[:, 2])),
+                               "higher_pe": int(np.sum(a[:, 1] > base[:, 1])),
+                               "lower_ae": int(np.sum(a[:, 2] < base[:, 2]))}
+        print(f"p = {power}: median PE {summary[str(power)]['median_pe']:.2f} %, AE "
+              f"{summary[str(power)]['median_ae_deg']:.2f} deg; higher PE in "
+              f"{summary[str(power)]['higher_pe']}, lower AE in {summary[str(power)]['lower_ae']}"
+              f" of {len(per_model)}")
+    with open(out, "w", encoding="utf-8") as f:
+        json.dump({"folder": folder, "summary": summary, "per_model": per_model}, f, indent=1)
