@@ -12,7 +12,9 @@ the rates alpha = exp(b) adapt by incremental delta-bar-delta with the second
 derivatives (Sutton 1992). The safety heuristics are those of the LWPR
 library: the transient multiplier (sum_e2 / E)^4 <= 1 damps the update while
 the leave-one-out error is not yet meaningful, a step larger than 0.1 max|M|
-is skipped and halves that rate, and the meta step is clipped.
+is skipped and halves that rate, and the meta step is clipped. Beyond the library, a meta
+trace h that would overflow restarts at 0 (:func:`_meta_step`), so that no RF's metric
+becomes NaN.
 
 Beyond the library (param ``min_D``, off by default): nothing in the library
 stops D_ii -> 0 (the step limit only slows a shrinking M); where the output is
@@ -117,7 +119,13 @@ def _meta_step(metric: np.ndarray, d: int, k: int, t: int, dJdM: float, ddJdMdM:
     aux = 1.0 - alpha * ddJdMdM * trans
     if aux < 0.0:
         aux = 0.0
-    metric[d, k, H_META, t] = metric[d, k, H_META, t] * aux - alpha * trans * dJdM
+    h = metric[d, k, H_META, t] * aux - alpha * trans * dJdM
+    if not math.isfinite(h):
+        # Beyond the library: where the cost's second derivative is negative the factor aux
+        # exceeds 1 and the trace grows geometrically; the library lets it overflow, and the
+        # next step's inf * 0 makes b, alpha and M NaN. The trace restarts instead.
+        h = 0.0
+    metric[d, k, H_META, t] = h
 
 
 @helper

@@ -91,3 +91,31 @@ def test_meta_learning_adapts_the_rates():
     # without meta learning alpha only ever halves (library safety rule)
     assert np.all(np.isin(fixed / 250.0, 0.5 ** np.arange(40)))
     assert not np.all(np.isin(meta / 250.0, 0.5 ** np.arange(40)))
+
+
+def test_an_overflowing_meta_trace_restarts_instead_of_poisoning_the_metric():
+    """Egocentric arm7 with meta learning (session 19): a negative second derivative made the
+    trace h of a phi RF grow geometrically to -7.2e307; the library's next step overflowed it to
+    -inf and the one after made b, alpha and M NaN (5 RFs in a 200 k run). The trace restarts."""
+    from kinlearn_lwpr.distance_metric import _meta_step
+    from kinlearn_lwpr.layout import B_LOG, H_META
+
+    metric = np.zeros((1, 1, N_METRIC, 1))
+    metric[0, 0, M_CHOL, 0] = 1.3
+    metric[0, 0, B_LOG, 0] = 10.0
+    metric[0, 0, ALPHA, 0] = np.exp(10.0)
+    metric[0, 0, H_META, 0] = -7.2e307
+    # ddJdMdM < 0: the factor 1 - alpha ddJdMdM trans is 1 + 2.2e4 * 1e-3 > 1
+    for _ in range(3):
+        _meta_step(metric, 0, 0, 0, 1e-6, -1e-3, 250.0, 1.0)
+        assert np.all(np.isfinite(metric)), metric
+    # a finite trace is the library's arithmetic, unchanged
+    metric[0, 0, H_META, 0] = 0.5
+    metric[0, 0, B_LOG, 0] = 1.0
+    _meta_step(metric, 0, 0, 0, 0.01, 0.2, 250.0, 0.5)
+    aux = min(max(250.0 * 0.5 * 0.01 * 0.5, -0.1), 0.1)
+    b = 1.0 - aux
+    alpha = np.exp(b)
+    h = 0.5 * max(1.0 - alpha * 0.2 * 0.5, 0.0) - alpha * 0.5 * 0.01
+    assert metric[0, 0, B_LOG, 0] == b and metric[0, 0, ALPHA, 0] == alpha
+    assert metric[0, 0, H_META, 0] == pytest.approx(h, rel=1e-15)
