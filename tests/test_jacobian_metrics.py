@@ -88,3 +88,51 @@ def test_bench_learner_reports_both_jacobian_errors(tmp_path):
                  "--repeats", "1", "--json", str(out)]) == 0
     data = json.loads(out.read_text())
     assert data["jac_err"] > 0 and 0.0 < data["dir_err_deg"] < 90.0
+
+
+def test_row_errors_are_each_task_coordinates_relative_error():
+    from kinlearn.jacobian_metrics import row_errors, row_errors_at
+
+    J = np.array([[1.0, 2.0, 2.0], [0.0, 3.0, 4.0], [0.0, 0.0, 0.0]])
+    J_hat = J * np.array([[1.1], [0.5], [1.0]])
+    J_hat[2] = [0.0, 0.3, 0.4]                     # a zero row of J: the absolute error
+    assert np.allclose(row_errors(J_hat, J), [0.1, 0.5, 0.5], rtol=0, atol=1e-15)
+    assert np.array_equal(row_errors(J, J), np.zeros(3))
+    qs = np.zeros((4, 3))
+    assert row_errors_at(lambda q: J_hat, lambda q: J, qs).shape == (4, 3)
+    with pytest.raises(ValueError, match="equal 2-D shapes"):
+        row_errors(J_hat[:2], J)
+
+
+def test_validate_reports_the_error_of_each_task_coordinate(tmp_path, capsys):
+    from kinlearn.cli import main
+    from kinlearn.jacobian_metrics import row_errors_at
+    from kinlearn.learning import LearnerSpec, Sample, create, load, save
+    from kinlearn.validate import validate_model
+
+    robot = load_robot("arm7")
+    truth = TaskKinematics.of(robot, "egocentric")
+    spec = LearnerSpec(n_joints=7, n_task=3, joint_lower=robot.lower, joint_upper=robot.upper,
+                       seed=0)
+    lin = create("linear", spec)
+    path = tmp_path / "m.npz"
+    save(lin, path, extra={"robot": "arm7", "task_space": "egocentric"})
+    # an untrained model predicts J = 0: every row is wrong by exactly its own norm
+    assert validate_model(path, n=20, seed=1)["row_err_median"] == {"phi": 1.0, "psi": 1.0,
+                                                                    "d": 1.0}
+    rng = np.random.default_rng(2)
+    lo, hi = robot.lower, robot.upper
+    for q in rng.uniform(lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo), (300, 7)):
+        dq = rng.normal(scale=0.3, size=7)
+        lin.learn(Sample(q=q, dq=dq, x=truth.task(q), dx=truth.jacobian(q) @ dq))
+    save(lin, path, extra={"robot": "arm7", "task_space": "egocentric"})
+    report = validate_model(path, n=20, seed=1)
+    qs = np.random.default_rng(1).uniform(lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo), (20, 7))
+    expected = np.median(row_errors_at(load(path).jacobian, truth.jacobian, qs), axis=0)
+    assert list(report["row_err_median"]) == ["phi", "psi", "d"]
+    assert np.allclose(list(report["row_err_median"].values()), expected, rtol=1e-12, atol=0)
+    assert np.all(expected < 1.0)                  # the trained model is better than zero
+    assert main(["validate", str(path), "--samples", "20", "--seed", "1"]) == 0
+    line = [ln for ln in capsys.readouterr().out.splitlines() if "row_err_median" in ln][0]
+    e = report["row_err_median"]
+    assert line.split(": ")[1] == f"phi {e['phi']:.4f}, psi {e['psi']:.4f}, d {e['d']:.4f}"

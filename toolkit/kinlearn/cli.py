@@ -100,6 +100,8 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     report = validate_model(args.model, robot=args.robot, task_space=args.task_space,
                             n=args.samples, seed=args.seed)
     for k, v in report.items():
+        if isinstance(v, dict):   # row_err_median: one value per task coordinate
+            v = ", ".join(f"{c} {e:.4f}" for c, e in v.items())
         print(f"{k:>18}: {v}")
     return 0
 

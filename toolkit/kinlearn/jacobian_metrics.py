@@ -1,6 +1,7 @@
 """How well a learned Jacobian serves inverse control.
 
-Two measures: its relative error and the direction error of its inverse.
+Two measures: its relative error and the direction error of its inverse; and, to see which
+task coordinate a model gets wrong, the relative error of each row of J.
 
 The protocol's ``jac_err`` (relative Frobenius error |J_hat - J| / |J|) weighs an error by the
 size of the entry it sits in, so it is dominated by the strong directions of J (the big joints'
@@ -31,7 +32,8 @@ import numpy as np
 
 from kinlearn.learning.types import FloatArray
 
-__all__ = ["direction_error_deg", "errors_at", "relative_error", "task_directions"]
+__all__ = ["direction_error_deg", "errors_at", "relative_error", "row_errors", "row_errors_at",
+           "task_directions"]
 
 
 def relative_error(J_hat: FloatArray, J: FloatArray) -> float:
@@ -39,6 +41,28 @@ def relative_error(J_hat: FloatArray, J: FloatArray) -> float:
     den = float(np.linalg.norm(J))
     num = float(np.linalg.norm(J_hat - J))
     return num / den if den > 0 else num
+
+
+def row_errors(J_hat: FloatArray, J: FloatArray) -> FloatArray:
+    """Per task coordinate i: |row_i(J_hat - J)| / |row_i(J)| (absolute where row_i(J) = 0).
+
+    Row i of J is the gradient of task coordinate i, so this tells which coordinate's motion a
+    model predicts badly (e.g. an egocentric angle against the distance); shape (m,).
+    """
+    J_hat = np.asarray(J_hat, dtype=np.float64)
+    J = np.asarray(J, dtype=np.float64)
+    if J_hat.shape != J.shape or J.ndim != 2:
+        raise ValueError(f"row_errors: J_hat {J_hat.shape} and J {J.shape} must be equal 2-D shapes")
+    num = np.linalg.norm(J_hat - J, axis=1)
+    den = np.linalg.norm(J, axis=1)
+    return np.where(den > 0, num / np.where(den > 0, den, 1.0), num)
+
+
+def row_errors_at(jacobian: Callable[[FloatArray], FloatArray],
+                  truth: Callable[[FloatArray], FloatArray],
+                  postures: Iterable[FloatArray]) -> FloatArray:
+    """:func:`row_errors` of ``jacobian(q)`` against ``truth(q)`` per posture, shape (n, m)."""
+    return np.array([row_errors(jacobian(q), truth(q)) for q in postures])
 
 
 @lru_cache(maxsize=8)

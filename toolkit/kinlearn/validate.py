@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from kinlearn.errors import ConfigError
-from kinlearn.jacobian_metrics import errors_at
+from kinlearn.jacobian_metrics import errors_at, row_errors_at
 from kinlearn.kinematics import TaskKinematics
 from kinlearn.learning import LearnerSpec, load, read_header
 from kinlearn.robots import Robot, catalog_chain, catalog_names, from_urdf, load_robot
@@ -19,6 +19,10 @@ REGION_SERVO = ("joint box shrunk by 10% per side; the iCub experiment trains on
                 "posture (home +- protocol.walk_box of each arm range, the neck aimed at the "
                 "ball), so most of these postures were never trained: not comparable to a "
                 "run's jac_err")
+
+# the task coordinates of each task space, in the order of J's rows
+COORDINATES = {"cartesian": ("x", "y", "z"), "egocentric": ("phi", "psi", "d")}
+
 
 def _check_spec(path: str | Path, spec: LearnerSpec, robot: Robot, n_task: int,
                 kind: str) -> None:
@@ -53,8 +57,9 @@ def validate_model(path: str | Path, *, robot: str | None = None, task_space: st
                    n: int = 1000, seed: int = 0) -> dict[str, Any]:
     """Check a model's Jacobian against Pinocchio at n uniform random q.
 
-    Reports the relative Frobenius error of the model's J there, and the direction error of its
-    inverse (:mod:`kinlearn.jacobian_metrics`).
+    Reports the relative Frobenius error of the model's J there, the direction error of its
+    inverse, and the median relative error of each of J's rows, i.e. of each task coordinate
+    (``row_err_median``; :mod:`kinlearn.jacobian_metrics`).
 
     Args:
         path: the ``.npz`` model (from ``kinlearn run`` or :func:`kinlearn.learning.save`).
@@ -112,8 +117,10 @@ def validate_model(path: str | Path, *, robot: str | None = None, task_space: st
     rng = np.random.default_rng(seed)
     lo, hi = model.spec.lower, model.spec.upper
     inner = (lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo))
-    errs, dir_errs = errors_at(model.jacobian, tk.jacobian,
-                               rng.uniform(*inner, size=(n, r.n_joints)))
+    postures = rng.uniform(*inner, size=(n, r.n_joints))
+    errs, dir_errs = errors_at(model.jacobian, tk.jacobian, postures)
+    rows = np.median(row_errors_at(model.jacobian, tk.jacobian, postures), axis=0)
+    names = COORDINATES.get(kind, tuple(f"x{i}" for i in range(tk.dim)))
     return {"model": str(path), "learner": header["plugin"], "robot": robot_name,
             "task_space": kind,
             **({"distance_unit": tk.task_map.distance_unit} if kind == "egocentric" else {}),
@@ -122,4 +129,5 @@ def validate_model(path: str | Path, *, robot: str | None = None, task_space: st
             "jac_err_q90": float(np.percentile(errs, 90)),
             "dir_err_deg_mean": float(dir_errs.mean()),
             "dir_err_deg_median": float(np.median(dir_errs)),
+            "row_err_median": {c: float(e) for c, e in zip(names, rows, strict=True)},
             "region": REGION_SERVO if robot_name == SERVO_ROBOT else REGION_ARM}
