@@ -1,4 +1,4 @@
-"""XCSF test paths with the RFs' hard borders softened at query time: do the J jumps cost PE.
+"""Replay XCSF test paths with the RFs' borders softened at query time (do J jumps cost PE?).
 
 python docs/results/scripts/xcsf_soft_mixing.py RESULTS_DIR OUT.json
 
