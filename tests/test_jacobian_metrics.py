@@ -136,3 +136,10 @@ def test_validate_reports_the_error_of_each_task_coordinate(tmp_path, capsys):
     line = [ln for ln in capsys.readouterr().out.splitlines() if "row_err_median" in ln][0]
     e = report["row_err_median"]
     assert line.split(": ")[1] == f"phi {e['phi']:.4f}, psi {e['psi']:.4f}, d {e['d']:.4f}"
+    out = tmp_path / "v.json"
+    assert main(["validate", str(path), "--samples", "20", "--seed", "1", "--json", str(out)]) == 0
+    import json
+
+    assert json.loads(out.read_text()) == report
+    assert main(["validate", str(path), "--json", str(tmp_path)]) == 2   # a folder: refused
+    assert "--json" in capsys.readouterr().err

@@ -95,10 +95,14 @@ def _cmd_scenarios(args: argparse.Namespace) -> int:
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
+    from kinlearn.experiment.results import write_json
     from kinlearn.validate import validate_model
 
+    _check_outputs(args)
     report = validate_model(args.model, robot=args.robot, task_space=args.task_space,
                             n=args.samples, seed=args.seed)
+    if args.json:   # before the table: a closed pipe (| head) must not lose the file
+        write_json(Path(args.json), report)
     for k, v in report.items():
         if isinstance(v, dict):   # row_err_median: one value per task coordinate
             v = ", ".join(f"{c} {e:.4f}" for c, e in v.items())
@@ -279,6 +283,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--samples", type=_count, default=1000,
                    help="random test postures, uniform in the joint box shrunk by 10 %% per side")
     p.add_argument("--seed", type=_seed, default=0, help="seed of the test postures")
+    p.add_argument("--json", help="also write the report to this JSON file")
     p.set_defaults(func=_cmd_validate)
 
     p = sub.add_parser("retest", help="test a results folder's saved models on other test sets",
