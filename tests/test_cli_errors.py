@@ -92,6 +92,10 @@ def test_validate_refuses_another_robot_than_the_models(two_runs, capsys):
     assert "jac_err_mean" in capsys.readouterr().out
     assert main(["validate", str(model), "--robot", "panda"]) == 2
     assert "learned for robot 'arm7', not 'panda'" in capsys.readouterr().err
+    before = model.read_bytes()
+    assert main(["validate", str(model), "--json", str(model)]) == 2   # it would replace it
+    assert "that is the model file" in capsys.readouterr().err
+    assert model.read_bytes() == before
 
 
 def test_demo_reports_the_settings_it_ran(tmp_path, capsys):

@@ -100,6 +100,7 @@ def test_row_errors_are_each_task_coordinates_relative_error():
     assert np.array_equal(row_errors(J, J), np.zeros(3))
     qs = np.zeros((4, 3))
     assert row_errors_at(lambda q: J_hat, lambda q: J, qs).shape == (4, 3)
+    assert row_errors_at(lambda q: J_hat, lambda q: J, []).shape == (0, 0)
     with pytest.raises(ValueError, match="equal 2-D shapes"):
         row_errors(J_hat[:2], J)
 

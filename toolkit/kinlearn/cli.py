@@ -99,6 +99,10 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     from kinlearn.validate import validate_model
 
     _check_outputs(args)
+    if args.json and Path(args.json).resolve() == Path(args.model).resolve():
+        raise ConfigError(f"--json {args.json}: that is the model file; the report would "
+                          "replace it", source="<command line>", field="--json", value=args.json,
+                          expected="a path other than MODEL's")
     report = validate_model(args.model, robot=args.robot, task_space=args.task_space,
                             n=args.samples, seed=args.seed)
     if args.json:   # before the table: a closed pipe (| head) must not lose the file

@@ -61,8 +61,12 @@ def row_errors(J_hat: FloatArray, J: FloatArray) -> FloatArray:
 def row_errors_at(jacobian: Callable[[FloatArray], FloatArray],
                   truth: Callable[[FloatArray], FloatArray],
                   postures: Iterable[FloatArray]) -> FloatArray:
-    """:func:`row_errors` of ``jacobian(q)`` against ``truth(q)`` per posture, shape (n, m)."""
-    return np.array([row_errors(jacobian(q), truth(q)) for q in postures])
+    """:func:`row_errors` of ``jacobian(q)`` against ``truth(q)`` per posture, shape (n, m).
+
+    No postures give shape (0, 0): without a Jacobian evaluated, m is not known.
+    """
+    rows = [row_errors(jacobian(q), truth(q)) for q in postures]
+    return np.array(rows) if rows else np.empty((0, 0))
 
 
 @lru_cache(maxsize=8)

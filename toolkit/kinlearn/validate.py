@@ -118,8 +118,11 @@ def validate_model(path: str | Path, *, robot: str | None = None, task_space: st
     lo, hi = model.spec.lower, model.spec.upper
     inner = (lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo))
     postures = rng.uniform(*inner, size=(n, r.n_joints))
-    errs, dir_errs = errors_at(model.jacobian, tk.jacobian, postures)
-    rows = np.median(row_errors_at(model.jacobian, tk.jacobian, postures), axis=0)
+    learned = [model.jacobian(q) for q in postures]   # each Jacobian evaluated once,
+    true = [tk.jacobian(q) for q in postures]         # for both metrics
+    index = range(n)
+    errs, dir_errs = errors_at(learned.__getitem__, true.__getitem__, index)
+    rows = np.median(row_errors_at(learned.__getitem__, true.__getitem__, index), axis=0)
     names = COORDINATES.get(kind, tuple(f"x{i}" for i in range(tk.dim)))
     return {"model": str(path), "learner": header["plugin"], "robot": robot_name,
             "task_space": kind,

@@ -5,10 +5,11 @@ python docs/results/scripts/lwpr_nonfinite_trace.py SEED [SCENARIO]
 Runs one protocol run of SCENARIO (default arm7-egocentric-lwpr) with meta learning on and a
 test at the end (``learner.params.meta=true``, ``protocol.test_every=200000``). The plugin's
 ``learn`` is wrapped: after every learned sample each RF's metric block (M, D, alpha, b, h) is
-checked, and the first non-finite one is printed with its output, RF and field, and the run
-stops. Slow (the check scans every RF after every sample). Used in docs/results/lwpr.md, "Why
-the distance metric stays put" (session 19): before 41684ac seed 5 stopped at sample 105,094 in
-field 4 (h, the meta trace); after it, the whole run has none. Reads the plugin's storage
+checked, and the first non-finite one is printed with its output, RF and field indices (into
+FIELDS: 4 is h), and the run stops. Slow (the check scans every RF after every sample). Used in
+docs/results/lwpr.md, "Why the distance metric stays put" (session 19): before 41684ac seed 5
+stopped at sample 105,094 in field 4 (h, the meta trace); after it, the whole run has none
+(docs/results/data/s19/trace-meta-seed5-*.txt). Reads the plugin's storage
 (``model.store.metric``): a diagnosis of this plugin, not public API.
 """
 
@@ -41,10 +42,9 @@ def main(seed: int, scenario: str) -> None:
             metric = store.metric[d, :store.count[d]]
             if not np.isfinite(metric).all():
                 bad = np.where(~np.isfinite(metric).all(axis=(1, 2)))[0]
-                fields = [FIELDS[f] for f in range(len(FIELDS))
-                          if not np.isfinite(metric[bad[0], f]).all()]
-                print(f"first non-finite metric after learned sample {count[0]}: output {d}, "
-                      f"RF {bad.tolist()}, fields {fields}", flush=True)
+                fields = [f for f in range(len(FIELDS)) if not np.isfinite(metric[bad[0], f]).all()]
+                print(f"first non-finite after sample {count[0]} output {d} rf {bad.tolist()} "
+                      f"fields {fields}", flush=True)
                 raise _Found
 
     lwpr_jacobian.LwprJacobian.learn = checked
@@ -52,10 +52,10 @@ def main(seed: int, scenario: str) -> None:
     try:
         run_direct(sc, seed)
     except Exception as exc:  # the toolkit wraps the plugin's exception in a PluginError
-        if not isinstance(exc.__cause__, _Found):
+        if not isinstance(exc, _Found) and not isinstance(exc.__cause__, _Found):
             raise
         return
-    print(f"no non-finite metric in {count[0]} learned samples")
+    print(f"no non-finite metric in {count[0]} samples")
 
 
 if __name__ == "__main__":

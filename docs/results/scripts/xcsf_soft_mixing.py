@@ -6,12 +6,13 @@ Along a test path XCSF's Jacobian is piecewise constant: it jumps when an RF ent
 the match set (docs/results/xcsf.md, "How the learned Jacobian changes along the test paths").
 This replays every saved model's test tasks (learning off, the run's test controller) three
 times: with the plugin's own query (the fitness-weighted mean over the matching RFs with at
-least 2n samples; the replay must give the recorded AE, and is checked), and with the weight of
-each such RF multiplied by (1 - d^2)^p, d^2 its ellipsoidal distance to the query, p = 1 and
-2. That weight falls to 0 at the RF's border, so J is continuous along the path; the RFs, their
-fitness and their local models are unchanged. Where no RF qualifies the plugin's own query
-(closest-classifier fallback) is used. Reads the population through the plugin's object
-(``model.impl.core.pop``): a diagnosis of this plugin, not public API.
+least 2n samples; the replay must give the recorded AE, and is checked, as is that p = 0 gives
+that query), and with the weight of each such RF multiplied by (1 - d^2)^p, d^2 its ellipsoidal
+distance to the query, p = 1 and 2. That weight falls to 0 at the RF's border, so J is
+continuous along the path; the RFs, their fitness and their local models are unchanged. Where no
+RF qualifies the plugin's own query (closest-classifier fallback) is used. Reads the population
+through the plugin's object (``model.impl.core.pop``): a diagnosis of this plugin, not public
+API.
 """
 
 from __future__ import annotations
@@ -20,9 +21,11 @@ import glob
 import json
 import sys
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 from kinlearn.control import reach
+from kinlearn.experiment.results import write_json
 from kinlearn.experiment.setup import parts_of
 from kinlearn.learning import load
 from kinlearn.metrics import task_metrics
@@ -71,6 +74,11 @@ def replay(folder: str) -> list[dict[str, list[float]]]:
     per_model = []
     for path in sorted(glob.glob(f"{folder}/runs/*/model.npz")):
         model = load(path)
+        own = soft_query(model, 0.0)
+        for task in parts.test_tasks[:20]:   # p = 0 must be the plugin's own query
+            q = task.q_start
+            if not np.allclose(own(q), model.jacobian(q), rtol=0, atol=1e-12):
+                raise SystemExit(f"{path}: soft_query with p = 0 differs from the plugin's query")
         with open(path.replace("model.npz", "result.json"), encoding="utf-8") as f:
             recorded = json.load(f)["final"]
         row = {}
@@ -106,5 +114,4 @@ if __name__ == "__main__":
               f"{summary[str(power)]['median_ae_deg']:.2f} deg; higher PE in "
               f"{summary[str(power)]['higher_pe']}, lower AE in {summary[str(power)]['lower_ae']}"
               f" of {len(per_model)}")
-    with open(out, "w", encoding="utf-8") as f:
-        json.dump({"folder": folder, "summary": summary, "per_model": per_model}, f, indent=1)
+    write_json(Path(out), {"folder": folder, "summary": summary, "per_model": per_model})
