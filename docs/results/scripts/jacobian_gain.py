@@ -1,54 +1,90 @@
-"""How far a learned Jacobian's controller moves along the commanded direction, per step.
+"""How far the arm moves along the commanded direction with a learned Jacobian, per step.
 
 python docs/results/scripts/jacobian_gain.py RESULTS_DIR [OUT.json]
 
-For every saved model of the folder: at ten postures on each test task's joint-space segment
-from q_start towards q_goal (fractions 0, 0.1, ..., 0.9) with u the unit direction to the
-target, the gain g = u . J J_hat^+ u, J Pinocchio's Jacobian and J_hat the model's. The
-controller commands a task-space step along u; g is the part of it the arm makes along u. g < 1:
-the learned Jacobian overstates the motion and the arm moves less than commanded (more steps);
-g > 1: it understates it (fewer steps). The analytic Jacobian has g = 1. Used in
-docs/results/xcsf.md, "Along the training curve" (session 20).
+Replays the test tasks of every saved model of the folder (learning off, the run's test
+controller; the replay must give the recorded steps per task, and is checked) or, in a folder of
+the analytic Jacobian, of its runs. At every posture the arm visits, with u the unit direction
+from x to the target, it takes the gain g = u . J J_hat^+ u, J Pinocchio's Jacobian and J_hat
+the model's: the part of a commanded unit task step along u that the arm makes along u (the
+analytic Jacobian has g = 1). g < 1: the learned Jacobian overstates the motion and the arm
+moves less than commanded; g > 1: it understates it and the arm moves further. Also the median
+distance to the target after each control step. The same g at ten postures of each task's
+joint segment from q_start towards q_goal (fractions 0, 0.1, ..., 0.9), where the arm would
+be without the model's errors, is printed as ``g_segment``. Used in docs/results/xcsf.md,
+"Along the training curve" (session 20).
 """
 
 from __future__ import annotations
 
 import glob
+import json
 import sys
 from pathlib import Path
 
 import numpy as np
+from kinlearn.control import reach
 from kinlearn.experiment.results import write_json
 from kinlearn.experiment.setup import parts_of
 from kinlearn.learning import load
 from kinlearn.scenario import load_scenario
 
 FRACTIONS = np.linspace(0.0, 0.9, 10)
+STEPS_SHOWN = 14
 
 
-def gains(folder: str) -> dict[str, list[float]]:
-    """Per model: [median g, mean g, 25 %, 75 %] over the test paths' postures."""
+def _gain(tk, model, q: np.ndarray, x_target: np.ndarray) -> float:  # noqa: ANN001
+    u = x_target - tk.task(q)
+    u /= np.linalg.norm(u)
+    return float(u @ tk.jacobian(q) @ np.linalg.pinv(model.jacobian(q)) @ u)
+
+
+def replay(folder: str) -> dict[str, dict[str, object]]:
+    """Per model (or ``analytic``): steps, g on the visited postures and the segments, distances."""
     sc = load_scenario(f"{folder}/scenario.yaml")
     parts = parts_of(sc, 0)
-    tk = parts.tk
-    out = {}
-    for path in sorted(glob.glob(f"{folder}/runs/*/model.npz")):
-        model = load(path)
-        g = []
-        for task in parts.test_tasks:
-            for s in FRACTIONS:
-                q = (1.0 - s) * task.q_start + s * task.q_goal
-                u = np.asarray(task.x_target) - tk.task(q)
-                u /= np.linalg.norm(u)
-                g.append(float(u @ tk.jacobian(q) @ np.linalg.pinv(model.jacobian(q)) @ u))
-        a = np.asarray(g)
-        out[path] = [float(np.median(a)), float(a.mean()), *map(float, np.percentile(a, [25, 75]))]
-        print(f"{path}: g median {out[path][0]:.3f}, mean {out[path][1]:.3f}, 25-75 % "
-              f"{out[path][2]:.3f}-{out[path][3]:.3f}", flush=True)
+    tk, tasks = parts.tk, parts.test_tasks
+    controller = parts.test_controller or parts.controller
+    models = sorted(glob.glob(f"{folder}/runs/*/model.npz"))
+    if not models and sc.learner.name != "analytic":
+        raise SystemExit(f"{folder}: no runs/*/model.npz and not the analytic Jacobian")
+    out: dict[str, dict[str, object]] = {}
+    for path in models or [f"{folder}/runs/000/model.npz"]:
+        model = load(path) if models else None
+        with open(path.replace("model.npz", "result.json"), encoding="utf-8") as f:
+            recorded = json.load(f)["final"]
+        steps, g_path, g_segment = [], [], []
+        dist = np.zeros((len(tasks), STEPS_SHOWN + 1))
+        for i, task in enumerate(tasks):
+            x_t = np.asarray(task.x_target)
+            r = reach(tk, model.jacobian if model else None, controller, task.q_start, task,
+                      dt=sc.plant.dt, step_limit=sc.protocol.step_limit,
+                      goal_threshold=sc.protocol.goal_threshold)
+            steps.append(r.steps)
+            d = np.linalg.norm(r.x[:STEPS_SHOWN + 1] - x_t, axis=1)
+            dist[i, :len(d)] = d    # after reaching: 0
+            if model is not None:
+                g_path += [_gain(tk, model, q, x_t) for q in r.q[:r.steps]]
+                g_segment += [_gain(tk, model, (1 - s) * task.q_start + s * task.q_goal, x_t)
+                              for s in FRACTIONS]
+        if not np.isclose(np.mean(steps), recorded["steps"], rtol=0, atol=1e-9):
+            raise SystemExit(f"{path}: replayed steps {np.mean(steps)} != recorded "
+                             f"{recorded['steps']}")
+        row = {"steps": float(np.mean(steps)),
+               "g_path_median": float(np.median(g_path)) if g_path else 1.0,
+               "g_segment_median": float(np.median(g_segment)) if g_segment else 1.0,
+               "reached_by_step": {k: float(np.mean([s <= k for s in steps])) for k in (10, 11)},
+               "median_distance_by_step": np.median(dist, axis=0).round(4).tolist()}
+        print(f"{path if model else 'analytic'}: steps {row['steps']:.2f}, g on the path "
+              f"{row['g_path_median']:.3f}, on the segments {row['g_segment_median']:.3f}, "
+              f"reached by step 10 / 11: {row['reached_by_step']}", flush=True)
+        out[path if model else "analytic"] = row
     return out
 
 
 if __name__ == "__main__":
-    result = gains(sys.argv[1])
+    result = replay(sys.argv[1])
+    for name, row in result.items():
+        print(name, "median distance after each step:", row["median_distance_by_step"])
     if len(sys.argv) > 2:
         write_json(Path(sys.argv[2]), {"folder": sys.argv[1], "per_model": result})
