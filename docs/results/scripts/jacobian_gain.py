@@ -7,8 +7,9 @@ controller; the replay must give the recorded steps per task, and is checked) or
 the analytic Jacobian, of its runs. At every posture the arm visits, with u the unit direction
 from x to the target, it takes the gain g = u . J J_hat^+ u, J Pinocchio's Jacobian and J_hat
 the model's: the part of a commanded unit task step along u that the arm makes along u (the
-analytic Jacobian has g = 1). g < 1: the learned Jacobian overstates the motion and the arm
-moves less than commanded; g > 1: it understates it and the arm moves further. Also the median
+analytic Jacobian has g = 1). g < 1: the arm makes less of the step than commanded, g > 1: more;
+the length |J J_hat^+ u| of the whole step (``length``) tells a J_hat too large (length < 1)
+or too small (> 1) from one that turns the step aside (g < length). Also the median
 distance to the target after each control step. The same g at ten postures of each task's
 joint segment from q_start towards q_goal (fractions 0, 0.1, ..., 0.9), where the arm would
 be without the model's errors, is printed as ``g_segment``. Used in docs/results/xcsf.md,
@@ -33,10 +34,12 @@ FRACTIONS = np.linspace(0.0, 0.9, 10)
 STEPS_SHOWN = 14
 
 
-def _gain(tk, model, q: np.ndarray, x_target: np.ndarray) -> float:  # noqa: ANN001
+def _gain(tk, model, q: np.ndarray, x_target: np.ndarray) -> tuple[float, float]:  # noqa: ANN001
+    """(g, |J J_hat^+ u|): the step along u, and the whole step's length."""
     u = x_target - tk.task(q)
     u /= np.linalg.norm(u)
-    return float(u @ tk.jacobian(q) @ np.linalg.pinv(model.jacobian(q)) @ u)
+    v = tk.jacobian(q) @ np.linalg.pinv(model.jacobian(q)) @ u
+    return float(u @ v), float(np.linalg.norm(v))
 
 
 def replay(folder: str) -> dict[str, dict[str, object]]:
@@ -65,18 +68,20 @@ def replay(folder: str) -> dict[str, dict[str, object]]:
             dist[i, :len(d)] = d    # after reaching: 0
             if model is not None:
                 g_path += [_gain(tk, model, q, x_t) for q in r.q[:r.steps]]
-                g_segment += [_gain(tk, model, (1 - s) * task.q_start + s * task.q_goal, x_t)
+                g_segment += [_gain(tk, model, (1 - s) * task.q_start + s * task.q_goal, x_t)[0]
                               for s in FRACTIONS]
         if not np.isclose(np.mean(steps), recorded["steps"], rtol=0, atol=1e-9):
             raise SystemExit(f"{path}: replayed steps {np.mean(steps)} != recorded "
                              f"{recorded['steps']}")
         row = {"steps": float(np.mean(steps)),
-               "g_path_median": float(np.median(g_path)) if g_path else 1.0,
+               "g_path_median": float(np.median([g for g, _ in g_path])) if g_path else 1.0,
+               "length_path_median": float(np.median([n for _, n in g_path])) if g_path else 1.0,
                "g_segment_median": float(np.median(g_segment)) if g_segment else 1.0,
                "reached_by_step": {k: float(np.mean([s <= k for s in steps])) for k in (10, 11)},
                "median_distance_by_step": np.median(dist, axis=0).round(4).tolist()}
         print(f"{path if model else 'analytic'}: steps {row['steps']:.2f}, g on the path "
-              f"{row['g_path_median']:.3f}, on the segments {row['g_segment_median']:.3f}, "
+              f"{row['g_path_median']:.3f} (step length {row['length_path_median']:.3f}), on the "
+              f"segments {row['g_segment_median']:.3f}, "
               f"reached by step 10 / 11: {row['reached_by_step']}", flush=True)
         out[path if model else "analytic"] = row
     return out
