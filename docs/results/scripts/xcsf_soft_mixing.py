@@ -24,12 +24,9 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-from kinlearn.control import reach
 from kinlearn.experiment.results import write_json
-from kinlearn.experiment.setup import parts_of
 from kinlearn.learning import load
-from kinlearn.metrics import task_metrics
-from kinlearn.scenario import load_scenario
+from replay_common import folder_parts, replay_metrics
 
 POWERS = (None, 1.0, 2.0)   # None: the plugin's own query
 
@@ -67,10 +64,7 @@ def soft_query(model, power: float) -> Callable[[np.ndarray], np.ndarray]:
 
 def replay(folder: str) -> list[dict[str, list[float]]]:
     """Per model and query: [GR %, PE %, AE deg] on the run's test set."""
-    sc = load_scenario(f"{folder}/scenario.yaml")
-    parts = parts_of(sc, 0)
-    controller = parts.test_controller or parts.controller
-    periodic = parts.tk.task_map.periodic
+    sc, parts = folder_parts(folder)
     per_model = []
     for path in sorted(glob.glob(f"{folder}/runs/*/model.npz")):
         model = load(path)
@@ -84,14 +78,7 @@ def replay(folder: str) -> list[dict[str, list[float]]]:
         row = {}
         for power in POWERS:
             jac = model.jacobian if power is None else soft_query(model, power)
-            ms = []
-            for task in parts.test_tasks:
-                r = reach(parts.tk, jac, controller, task.q_start, task, dt=sc.plant.dt,
-                          step_limit=sc.protocol.step_limit,
-                          goal_threshold=sc.protocol.goal_threshold)
-                ms.append(task_metrics(r.x, r.reached, r.steps, np.asarray(task.x_target),
-                                       periodic))
-            row[str(power)] = [float(np.mean([m[k] for m in ms])) for k in ("gr", "pe", "ae_deg")]
+            row[str(power)] = replay_metrics(sc, parts, jac)[:3]
         if not np.isclose(row["None"][2], recorded["ae_deg"], rtol=0, atol=1e-9):
             raise SystemExit(f"{path}: replayed AE {row['None'][2]} != recorded {recorded['ae_deg']}")
         print(path, row, flush=True)
