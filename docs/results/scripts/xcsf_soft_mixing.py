@@ -31,8 +31,8 @@ from replay_common import folder_parts, replay_metrics
 POWERS = (None, 1.0, 2.0)   # None: the plugin's own query
 
 
-def soft_query(model, power: float) -> Callable[[np.ndarray], np.ndarray]:
-    """J(q) with each qualifying RF's fitness weight times (1 - d^2)^power."""
+def rf_distances(model) -> tuple[Callable[[np.ndarray], np.ndarray], np.ndarray]:  # noqa: ANN001
+    """(q -> every RF's ellipsoidal distance d^2 to q, mask of RFs with the control experience)."""
     impl = model.impl
     core = impl.core
     size, n = core.n_rfs, core.n
@@ -45,14 +45,24 @@ def soft_query(model, power: float) -> Callable[[np.ndarray], np.ndarray]:
         for col in range(r, n):
             rows[:, r, col] = tri[:, p]
             p += 1
-    fit = np.asarray(pop.fit[:size])
-    beta = np.asarray(pop.beta[:size])            # (size, n, k): dx ~= beta^T dq
-    qualifies = np.asarray(pop.exp[:size]) >= impl._min_exp
     lo, scale = impl._lo, impl._scale
 
-    def jacobian(q: np.ndarray) -> np.ndarray:
+    def d2(q: np.ndarray) -> np.ndarray:
         z = np.einsum("jrc,jc->jr", rows, (np.asarray(q) - lo) * scale - center)
-        d2 = np.einsum("jr,jr->j", z, z)
+        return np.einsum("jr,jr->j", z, z)
+
+    return d2, np.asarray(pop.exp[:size]) >= impl._min_exp
+
+
+def soft_query(model, power: float) -> Callable[[np.ndarray], np.ndarray]:  # noqa: ANN001
+    """J(q) with each qualifying RF's fitness weight times (1 - d^2)^power."""
+    distances, qualifies = rf_distances(model)
+    size = model.impl.core.n_rfs
+    fit = np.asarray(model.impl.core.pop.fit[:size])
+    beta = np.asarray(model.impl.core.pop.beta[:size])   # (size, n, k): dx ~= beta^T dq
+
+    def jacobian(q: np.ndarray) -> np.ndarray:
+        d2 = distances(q)
         w = np.where(qualifies & (d2 <= 1.0), fit * np.clip(1.0 - d2, 0.0, None) ** power, 0.0)
         total = w.sum()
         if total <= 0.0:

@@ -66,9 +66,13 @@ class XcsfCore:
     def query_ccm(self) -> int:
         """Micro-classifiers of a query's closest-classifier match set; 0: threshold matching.
 
-        ``closest_k`` once condensation runs (the Java XCSF's compaction type 1), else 0.
+        ``closest_k`` once condensation runs (the Java XCSF's compaction type 1); else minus
+        ``hole_k`` (closest-classifier matching in the holes only, :func:`system.query_model`),
+        or 0.
         """
-        return int(self.params.closest_k) if self.condensing else 0
+        if self.params.closest_k and self.condensing:
+            return int(self.params.closest_k)
+        return -int(self.params.hole_k)
 
     def learn(self, x: FloatArray, u: FloatArray, y: FloatArray) -> int:
         """One learning iteration (x normalized); returns the match-set size.

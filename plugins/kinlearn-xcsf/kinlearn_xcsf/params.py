@@ -154,6 +154,13 @@ class XcsfParams:
             condensation by default (compaction type 1, numClosestMatch 20), for matching in
             general; here only for queries (predictions and Jacobians), learning keeps the
             threshold matching. 0 (default, the spec): threshold matching at query time too.
+        hole_k: where threshold matching finds no RF with the query's experience (a hole),
+            the query's model is the fitness-weighted mean of the nearest such RFs by
+            ellipsoidal distance, taken until their numerosities reach this many, instead of
+            the single nearest RF: the Java XCSF's closest-classifier matching
+            (numClosestMatch 20), used only in the holes; threshold matching elsewhere, for
+            predictions and Jacobians, from the start (``closest_k``, once condensation runs,
+            takes precedence). 0 (default, the spec): the nearest RF [micro-classifiers].
         control_min_experience: RFs with fewer samples are left out of the Jacobian
             prediction (thesis 8.5.3: 2n = 14 for n = 7) [samples]; -1 means 2n.
     """
@@ -201,6 +208,7 @@ class XcsfParams:
     compact_at: int = 0
     closest_match: bool = True
     closest_k: int = 0
+    hole_k: int = 0
     control_min_experience: int = -1
 
     def __post_init__(self) -> None:
@@ -249,6 +257,9 @@ class XcsfParams:
         need(self.compact_at >= 0, "compact_at", ">= 0 (0 disables it)")
         need(self.control_min_experience >= -1, "control_min_experience", ">= 0 or -1 (2n)")
         need(self.closest_k >= 0, "closest_k", "an integer >= 0 (micro-classifiers; 0: off)")
+        need(self.hole_k >= 0, "hole_k", "an integer >= 0 (micro-classifiers; 0: the nearest RF)")
+        need(self.hole_k == 0 or self.closest_match, "hole_k",
+             "0 when closest_match is false (hole_k replaces its nearest-RF fallback)")
 
     def n_alleles(self, n: int) -> int:
         """Number of mutable alleles l of an RF in n input dimensions."""

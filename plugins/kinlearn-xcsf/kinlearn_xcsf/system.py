@@ -169,12 +169,13 @@ def _copy_beta(pop: Population, j: int, out: np.ndarray) -> None:
 
 @njit(cache=True)
 def mixed_model(pop: Population, x: np.ndarray, min_exp: int, closest: bool,
-                out: np.ndarray) -> int:
+                out: np.ndarray, hole_micro: int = 0) -> int:
     """Fitness-weighted mean of the local coefficients beta (d, k) at x, into ``out``.
 
     Order of fallbacks: matching RFs with exp >= min_exp; the nearest such RF (closest
-    classifier); matching RFs of any experience; the nearest RF; zeros. Returns the
-    number of RFs that went into the mixture.
+    classifier), or with ``hole_micro`` > 0 the nearest such RFs up to that many
+    micro-classifiers (:func:`closest_model`); matching RFs of any experience; the nearest
+    RF; zeros. Returns the number of RFs that went into the mixture.
     """
     _zero(out)
     if pop.meta[SIZE] == 0:
@@ -188,7 +189,11 @@ def mixed_model(pop: Population, x: np.ndarray, min_exp: int, closest: bool,
     if wsum > 0.0:
         _scale(out, 1.0 / wsum)
         return nm
-    if closest:
+    if closest and hole_micro > 0:
+        used = closest_model(pop, x, min_exp, hole_micro, out)
+        if used > 0:
+            return used
+    elif closest:
         box_ratios(pop, x)
         j = nearest_from_ratios(pop, x, min_exp)
         if j >= 0:
@@ -257,13 +262,14 @@ def query_model(pop: Population, x: np.ndarray, min_exp: int, closest: bool, ccm
     """The model a query uses.
 
     :func:`closest_model` if ``ccm`` > 0 (falling back to :func:`mixed_model` when no RF
-    qualifies), else :func:`mixed_model`.
+    qualifies), else :func:`mixed_model`, with ``-ccm`` micro-classifiers of closest-classifier
+    matching in the holes if ``ccm`` < 0 (``hole_k``).
     """
     if ccm > 0:
         used = closest_model(pop, x, min_exp, ccm, out)
         if used > 0:
             return used
-    return mixed_model(pop, x, min_exp, closest, out)
+    return mixed_model(pop, x, min_exp, closest, out, -ccm if ccm < 0 else 0)
 
 
 @njit(cache=True)

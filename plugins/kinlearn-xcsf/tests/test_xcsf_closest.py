@@ -5,6 +5,7 @@ from kinlearn.kinematics import Kinematics
 from kinlearn.learning import create
 from kinlearn.robots import load_robot
 from kinlearn.testing import kinematic_stream
+from kinlearn_xcsf.fields import sqdist_rows
 from kinlearn_xcsf.system import closest_model, mixed_model
 from xcsf_helpers import build, ref_sqdists
 
@@ -89,3 +90,68 @@ def test_closest_k_acts_on_queries_once_condensation_runs():
         np.testing.assert_array_equal(J, ref.T)
         changed += not np.array_equal(J, plain.jacobian(q))
     assert changed >= 5 and size > 20
+
+
+def test_hole_k_mixes_the_nearest_rfs_only_where_no_experienced_rf_matches():
+    rng = np.random.default_rng(5)
+    m, n, k = 40, 3, 2
+    centers = rng.uniform(0, 1, (m, n))
+    radii = rng.uniform(0.05, 0.3, (m, n))
+    angles = rng.uniform(-np.pi, np.pi, (m, n * (n - 1) // 2))
+    pop, _, _ = build(centers, radii, angles, d=n, k=k)
+    num = rng.integers(1, 6, m)
+    exp = rng.integers(0, 30, m)
+    fit = rng.uniform(0.01, 1.0, m)
+    beta = rng.normal(size=(m, n, k))
+    pop.num[:m], pop.exp[:m], pop.fit[:m], pop.beta[:m] = num, exp, fit, beta
+    out, plain = np.empty((n, k)), np.empty((n, k))
+    holes = covered = 0
+    for x in rng.uniform(-0.2, 1.2, (80, n)):
+        for min_exp in (0, 14):
+            used = mixed_model(pop, x, min_exp, True, out, 20)
+            mixed_model(pop, x, min_exp, True, plain)
+            d2 = ref_sqdists(centers, radii, angles, x)
+            if np.any((d2 <= 1.0) & (exp >= min_exp)):      # covered: threshold matching
+                np.testing.assert_array_equal(out, plain)
+                covered += 1
+            else:                                           # a hole: the nearest up to 20
+                ref, n_ref = _reference(centers, radii, angles, num, exp, fit, beta, x,
+                                        min_exp, 20)
+                assert used == n_ref
+                np.testing.assert_allclose(out, ref, rtol=1e-12, atol=1e-12)
+                holes += 1
+    assert holes > 20 and covered > 20
+
+
+def test_hole_k_changes_the_jacobian_in_holes_only():
+    robot = load_robot("arm7")
+    spec = robot.spec(n_task=3, seed=0)
+    samples = list(kinematic_stream(Kinematics(robot), spec, 3000, seed=4))
+    arm = {"n_max": 600, "cover_radius_min": 0.3, "cover_radius_max": 0.3,   # the arm's RFs
+           "control_min_experience": 2}
+    plain = create("xcsf", spec, **arm)
+    hole = create("xcsf", spec, **arm, hole_k=20)
+    for s in samples:                  # open loop: learning never queries the Jacobian
+        plain.learn(s)
+        hole.learn(s)
+    core = hole.impl.core
+    assert core.query_ccm == -20
+    pop, size = core.pop, core.n_rfs
+    min_exp = hole.impl._min_exp
+    lo, scale = hole.impl._lo, hole.impl._scale
+    rng = np.random.default_rng(8)
+    postures = [s.q for s in samples[-500::10]] + list(rng.uniform(spec.lower, spec.upper, (20, 7)))
+    holes = covered = 0
+    for q in postures:
+        x = (q - lo) * scale
+        d2 = np.array([sqdist_rows(pop.tri[j], pop.center[j], x) for j in range(size)])
+        J = hole.jacobian(q)
+        if np.any((d2 <= 1.0) & (pop.exp[:size] >= min_exp)):
+            np.testing.assert_array_equal(J, plain.jacobian(q))
+            covered += 1
+        else:
+            ref = np.empty((7, 3))
+            assert closest_model(pop, x, min_exp, 20, ref) > 0
+            np.testing.assert_array_equal(J, ref.T)
+            holes += 1
+    assert holes >= 5 and covered >= 5
