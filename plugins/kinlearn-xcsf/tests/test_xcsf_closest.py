@@ -23,9 +23,8 @@ def _reference(centers, radii, angles, num, exp, fit, beta, x, min_exp, k_micro)
     return np.einsum("r,rdk->dk", w, beta[taken]) / w.sum(), len(taken)
 
 
-def test_closest_model_mixes_the_nearest_experienced_rfs_up_to_k_micro_classifiers():
-    rng = np.random.default_rng(3)
-    m, n, k = 40, 3, 2
+def _population(rng, m, n, k):  # noqa: ANN001, ANN202
+    """A hand-built population of m random RFs in n-D with (n, k) models, and its arrays."""
     centers = rng.uniform(0, 1, (m, n))
     radii = rng.uniform(0.05, 0.3, (m, n))
     angles = rng.uniform(-np.pi, np.pi, (m, n * (n - 1) // 2))
@@ -35,6 +34,13 @@ def test_closest_model_mixes_the_nearest_experienced_rfs_up_to_k_micro_classifie
     fit = rng.uniform(0.01, 1.0, m)
     beta = rng.normal(size=(m, n, k))
     pop.num[:m], pop.exp[:m], pop.fit[:m], pop.beta[:m] = num, exp, fit, beta
+    return pop, (centers, radii, angles, num, exp, fit, beta)
+
+
+def test_closest_model_mixes_the_nearest_experienced_rfs_up_to_k_micro_classifiers():
+    rng = np.random.default_rng(3)
+    n, k = 3, 2
+    pop, (centers, radii, angles, num, exp, fit, beta) = _population(rng, 40, n, k)
     out = np.empty((n, k))
     far_from_all = 0
     for x in rng.uniform(-0.2, 1.2, (50, n)):
@@ -94,16 +100,8 @@ def test_closest_k_acts_on_queries_once_condensation_runs():
 
 def test_hole_k_mixes_the_nearest_rfs_only_where_no_experienced_rf_matches():
     rng = np.random.default_rng(5)
-    m, n, k = 40, 3, 2
-    centers = rng.uniform(0, 1, (m, n))
-    radii = rng.uniform(0.05, 0.3, (m, n))
-    angles = rng.uniform(-np.pi, np.pi, (m, n * (n - 1) // 2))
-    pop, _, _ = build(centers, radii, angles, d=n, k=k)
-    num = rng.integers(1, 6, m)
-    exp = rng.integers(0, 30, m)
-    fit = rng.uniform(0.01, 1.0, m)
-    beta = rng.normal(size=(m, n, k))
-    pop.num[:m], pop.exp[:m], pop.fit[:m], pop.beta[:m] = num, exp, fit, beta
+    n, k = 3, 2
+    pop, (centers, radii, angles, num, exp, fit, beta) = _population(rng, 40, n, k)
     out, plain = np.empty((n, k)), np.empty((n, k))
     holes = covered = 0
     for x in rng.uniform(-0.2, 1.2, (80, n)):
