@@ -6,8 +6,9 @@ A posture is in a hole when no RF with the control experience (2n samples) match
 plugin's query then falls back to the nearest RF (closest-classifier matching, spec section 4).
 For every saved model this replays the test set (learning off, the run's test controller; the
 replay must give the recorded metrics, and is checked) and reports the share of control steps
-taken from a hole and their share of the path's excess length, sum |dx_k| (1 - cos theta_k)
-over the steps, theta_k the angle between the step and the direction to the target. Then it
+taken from a hole, their share of the path's excess length, sum |dx_k| (1 - cos theta_k)
+over the steps, theta_k the angle between the step and the direction to the target, and how far
+outside its ellipsoid a hole step's nearest experienced RF is (d, 1 on its border). Then it
 replays the set twice more with Pinocchio's Jacobian in place of the model's: in the holes only,
 and outside them only. Reads the population through the plugin's object (as
 xcsf_soft_mixing.py): a diagnosis of this plugin, not public API.
@@ -31,11 +32,15 @@ from xcsf_soft_mixing import rf_distances
 VARIANTS = ("own", "truth_in_holes", "truth_outside_holes")
 
 
-def path_excess(sc, parts, jacobian, in_hole) -> tuple[float, float, float]:  # noqa: ANN001
-    """(share of steps in holes, excess length / length, the holes' share of the excess)."""
+def path_excess(sc, parts, jacobian, in_hole, nearest) -> tuple[float, ...]:  # noqa: ANN001
+    """(steps in holes, excess / length, the holes' share of the excess, nearest RF's d).
+
+    The last is the median ellipsoidal distance d (not d^2) of a hole step's nearest
+    experienced RF.
+    """
     tk = parts.tk
     controller = parts.test_controller or parts.controller
-    hole, excess, length = [], [], []
+    hole, excess, length, gap = [], [], [], []
     for task in parts.test_tasks:
         x_t = np.asarray(task.x_target)
         r = reach(tk, jacobian, controller, task.q_start, task, dt=sc.plant.dt,
@@ -48,9 +53,11 @@ def path_excess(sc, parts, jacobian, in_hole) -> tuple[float, float, float]:  # 
             hole.append(in_hole(r.q[k]))
             length.append(s)
             excess.append(s - step @ u / d)
+            if hole[-1]:
+                gap.append(nearest(r.q[k]))
     hole, excess = np.asarray(hole), np.asarray(excess)
-    return float(hole.mean()), float(excess.sum() / np.sum(length)), float(excess[hole].sum()
-                                                                           / excess.sum())
+    return (float(hole.mean()), float(excess.sum() / np.sum(length)),
+            float(excess[hole].sum() / excess.sum()), float(np.median(gap)) if gap else 0.0)
 
 
 def main(folder: str) -> list[dict[str, object]]:
@@ -65,6 +72,9 @@ def main(folder: str) -> list[dict[str, object]]:
         def in_hole(q: np.ndarray, distances=distances, qualifies=qualifies) -> bool:  # noqa: ANN001
             return not bool(np.any(qualifies & (distances(q) <= 1.0)))
 
+        def nearest(q: np.ndarray, distances=distances, qualifies=qualifies) -> float:  # noqa: ANN001
+            return float(np.sqrt(distances(q)[qualifies].min()))
+
         with open(path.replace("model.npz", "result.json"), encoding="utf-8") as f:
             recorded = json.load(f)["final"]
         jac = {"own": model.jacobian,
@@ -75,8 +85,8 @@ def main(folder: str) -> list[dict[str, object]]:
         if not all(np.isclose(row["own"][i], recorded[k], rtol=0, atol=1e-9)
                    for i, k in enumerate(METRICS)):
             raise SystemExit(f"{path}: replay gives {row['own']}, recorded {recorded}")
-        row["steps_in_holes"], row["excess"], row["holes_share_of_excess"] = path_excess(
-            sc, parts, model.jacobian, in_hole)
+        (row["steps_in_holes"], row["excess"], row["holes_share_of_excess"],
+         row["hole_nearest_d"]) = path_excess(sc, parts, model.jacobian, in_hole, nearest)
         print(path, {k: np.round(v, 3).tolist() for k, v in row.items()}, flush=True)
         per_model.append(row)
     return per_model
@@ -87,7 +97,7 @@ if __name__ == "__main__":
     per_model = main(folder)
     summary = {v: {f"median_{k}": float(np.median([m[v][i] for m in per_model]))
                    for i, k in enumerate(METRICS)} for v in VARIANTS}
-    for key in ("steps_in_holes", "excess", "holes_share_of_excess"):
+    for key in ("steps_in_holes", "excess", "holes_share_of_excess", "hole_nearest_d"):
         summary[key] = float(np.median([m[key] for m in per_model]))
     print(json.dumps(summary, indent=1))
     write_json(Path(out), {"folder": folder, "summary": summary, "per_model": per_model})
