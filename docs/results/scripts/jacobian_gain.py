@@ -19,16 +19,13 @@ be without the model's errors, is printed as ``g_segment``. Used in docs/results
 from __future__ import annotations
 
 import glob
-import json
 import sys
 from pathlib import Path
 
 import numpy as np
-from kinlearn.control import reach
 from kinlearn.experiment.results import write_json
-from kinlearn.experiment.setup import parts_of
 from kinlearn.learning import load
-from kinlearn.scenario import load_scenario
+from replay_common import folder_parts, replay_paths, run_record
 
 FRACTIONS = np.linspace(0.0, 0.9, 10)
 STEPS_SHOWN = 14
@@ -44,25 +41,20 @@ def _gain(tk, model, q: np.ndarray, x_target: np.ndarray) -> tuple[float, float]
 
 def replay(folder: str) -> dict[str, dict[str, object]]:
     """Per model (or ``analytic``): steps, g on the visited postures and the segments, distances."""
-    sc = load_scenario(f"{folder}/scenario.yaml")
-    parts = parts_of(sc, 0)
+    sc, parts = folder_parts(folder)
     tk, tasks = parts.tk, parts.test_tasks
-    controller = parts.test_controller or parts.controller
     models = sorted(glob.glob(f"{folder}/runs/*/model.npz"))
     if not models and sc.learner.name != "analytic":
         raise SystemExit(f"{folder}: no runs/*/model.npz and not the analytic Jacobian")
     out: dict[str, dict[str, object]] = {}
     for path in models or [f"{folder}/runs/000/model.npz"]:
         model = load(path) if models else None
-        with open(path.replace("model.npz", "result.json"), encoding="utf-8") as f:
-            recorded = json.load(f)["final"]
+        recorded = run_record(path)["final"]
         steps, g_path, g_segment = [], [], []
         dist = np.zeros((len(tasks), STEPS_SHOWN + 1))
-        for i, task in enumerate(tasks):
+        paths = replay_paths(sc, parts, model.jacobian if model else None)
+        for i, (task, r) in enumerate(paths):
             x_t = np.asarray(task.x_target)
-            r = reach(tk, model.jacobian if model else None, controller, task.q_start, task,
-                      dt=sc.plant.dt, step_limit=sc.protocol.step_limit,
-                      goal_threshold=sc.protocol.goal_threshold)
             steps.append(r.steps)
             d = np.linalg.norm(r.x[:STEPS_SHOWN + 1] - x_t, axis=1)
             dist[i, :len(d)] = d    # after reaching: 0

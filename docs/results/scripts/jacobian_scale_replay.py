@@ -14,7 +14,6 @@ on the singular values.
 from __future__ import annotations
 
 import glob
-import json
 import sys
 from pathlib import Path
 
@@ -22,7 +21,7 @@ import numpy as np
 from kinlearn.experiment.results import write_json
 from kinlearn.learning import load
 from kinlearn.metrics import METRICS
-from replay_common import folder_parts, replay_metrics
+from replay_common import check_replay, folder_parts, replay_metrics
 
 
 def replay(folder: str, factors: list[float]) -> list[dict[str, list[float]]]:
@@ -31,15 +30,10 @@ def replay(folder: str, factors: list[float]) -> list[dict[str, list[float]]]:
     per_model = []
     for path in sorted(glob.glob(f"{folder}/runs/*/model.npz")):
         model = load(path)
-        with open(path.replace("model.npz", "result.json"), encoding="utf-8") as f:
-            recorded = json.load(f)["final"]
         row = {}
         for c in factors:
             row[str(c)] = replay_metrics(sc, parts, lambda q, c=c, m=model: c * m.jacobian(q))
-        base = row[str(1.0)]
-        if not all(np.isclose(base[i], recorded[k], rtol=0, atol=1e-9)
-                   for i, k in enumerate(METRICS)):
-            raise SystemExit(f"{path}: replay with C = 1 gives {base}, recorded {recorded}")
+        check_replay(path, row[str(1.0)])
         print(path, {c: [round(v, 3) for v in m] for c, m in row.items()}, flush=True)
         per_model.append(row)
     return per_model

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import json
+from collections.abc import Callable, Iterator
 
 import numpy as np
 from kinlearn.control import reach
@@ -17,14 +18,34 @@ def folder_parts(folder: str):  # noqa: ANN201 - kinlearn's setup parts
     return sc, parts_of(sc, 0)
 
 
+def run_record(model_path: str) -> dict:
+    """The ``result.json`` beside a run's ``model.npz`` (its ``seed``, its ``final`` metrics)."""
+    with open(model_path.replace("model.npz", "result.json"), encoding="utf-8") as f:
+        return json.load(f)
+
+
+def replay_paths(sc: Scenario, parts, jacobian: Callable[[np.ndarray], np.ndarray] | None,  # noqa: ANN001
+                 ) -> Iterator:
+    """(task, reach result) for every test task, learning off, the run's test controller."""
+    controller = parts.test_controller or parts.controller
+    for task in parts.test_tasks:
+        yield task, reach(parts.tk, jacobian, controller, task.q_start, task, dt=sc.plant.dt,
+                          step_limit=sc.protocol.step_limit,
+                          goal_threshold=sc.protocol.goal_threshold)
+
+
 def replay_metrics(sc: Scenario, parts, jacobian: Callable[[np.ndarray], np.ndarray] | None,  # noqa: ANN001
                    ) -> list[float]:
-    """Mean [GR %, PE %, AE deg, steps] over the test set, learning off, the test controller."""
-    controller = parts.test_controller or parts.controller
+    """Mean [GR %, PE %, AE deg, steps] over the test set (:func:`replay_paths`)."""
     periodic = parts.tk.task_map.periodic
-    ms = []
-    for task in parts.test_tasks:
-        r = reach(parts.tk, jacobian, controller, task.q_start, task, dt=sc.plant.dt,
-                  step_limit=sc.protocol.step_limit, goal_threshold=sc.protocol.goal_threshold)
-        ms.append(task_metrics(r.x, r.reached, r.steps, np.asarray(task.x_target), periodic))
+    ms = [task_metrics(r.x, r.reached, r.steps, np.asarray(task.x_target), periodic)
+          for task, r in replay_paths(sc, parts, jacobian)]
     return [float(np.mean([m[k] for m in ms])) for k in METRICS]
+
+
+def check_replay(model_path: str, metrics: list[float]) -> None:
+    """Stop unless ``metrics`` (:data:`kinlearn.metrics.METRICS` order) are the run's recorded."""
+    recorded = run_record(model_path)["final"]
+    if not all(np.isclose(metrics[i], recorded[k], rtol=0, atol=1e-9)
+               for i, k in enumerate(METRICS)):
+        raise SystemExit(f"{model_path}: replay gives {metrics}, recorded {recorded}")

@@ -30,12 +30,11 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from kinlearn.control import reach
 from kinlearn.experiment.results import write_json
 from kinlearn.jacobian_metrics import direction_error_deg, relative_error
 from kinlearn.learning import load
 from kinlearn.metrics import METRICS
-from replay_common import folder_parts, replay_metrics
+from replay_common import check_replay, folder_parts, replay_metrics, replay_paths, run_record
 from xcsf_soft_mixing import rf_distances
 
 VARIANTS = ("own", "truth_in_holes", "truth_outside_holes")
@@ -47,13 +46,9 @@ def path_excess(sc, parts, jacobian, in_hole, nearest) -> tuple:  # noqa: ANN001
     The fourth is the median ellipsoidal distance d (not d^2) of a hole step's nearest
     experienced RF; the last the (posture, in a hole) of every step.
     """
-    tk = parts.tk
-    controller = parts.test_controller or parts.controller
     hole, excess, length, gap, postures = [], [], [], [], []
-    for task in parts.test_tasks:
+    for task, r in replay_paths(sc, parts, jacobian):
         x_t = np.asarray(task.x_target)
-        r = reach(tk, jacobian, controller, task.q_start, task, dt=sc.plant.dt,
-                  step_limit=sc.protocol.step_limit, goal_threshold=sc.protocol.goal_threshold)
         for k in range(r.steps):
             step, u = r.x[k + 1] - r.x[k], x_t - r.x[k]
             s, d = np.linalg.norm(step), np.linalg.norm(u)
@@ -82,23 +77,6 @@ def jacobian_errors(jacobian, truth, postures) -> dict[str, dict[str, float]]:  
     return out
 
 
-def _recorded(path: str) -> dict[str, float]:
-    with open(path.replace("model.npz", "result.json"), encoding="utf-8") as f:
-        return json.load(f)["final"]
-
-
-def _seed(path: str) -> int:
-    with open(path.replace("model.npz", "result.json"), encoding="utf-8") as f:
-        return int(json.load(f)["seed"])
-
-
-def _check(path: str, metrics: list[float]) -> None:
-    recorded = _recorded(path)
-    if not all(np.isclose(metrics[i], recorded[k], rtol=0, atol=1e-9)
-               for i, k in enumerate(METRICS)):
-        raise SystemExit(f"{path}: replay gives {metrics}, recorded {recorded}")
-
-
 def main(folder: str, other: str | None = None) -> list[dict[str, object]]:
     """Per model: the hole statistics and the metrics of the variants."""
     sc, parts = folder_parts(folder)
@@ -123,17 +101,18 @@ def main(folder: str, other: str | None = None) -> list[dict[str, object]]:
                "truth_outside_holes": lambda q, m=model, h=in_hole: m.jacobian(q) if h(q)
                else truth(q)}
         row: dict[str, object] = {v: replay_metrics(sc, parts, jac[v]) for v in VARIANTS}
-        _check(path, row["own"])
+        check_replay(path, row["own"])
         (row["steps_in_holes"], row["excess"], row["holes_share_of_excess"],
          row["hole_nearest_d"], postures) = path_excess(sc, parts, model.jacobian, in_hole,
                                                         nearest)
         row["errors"] = jacobian_errors(model.jacobian, truth, postures)
         if other:
-            if _seed(others[i]) != _seed(path):
-                raise SystemExit(f"{others[i]}: seed {_seed(others[i])}, {path}: {_seed(path)}")
+            seeds = run_record(others[i])["seed"], run_record(path)["seed"]
+            if seeds[0] != seeds[1]:
+                raise SystemExit(f"{others[i]}: seed {seeds[0]}, {path}: {seeds[1]}")
             mate = load(others[i])
             row["other_own"] = replay_metrics(sc, parts, mate.jacobian)
-            _check(others[i], row["other_own"])
+            check_replay(others[i], row["other_own"])
             row["other_truth_in_holes"] = replay_metrics(
                 sc, parts, lambda q, m=mate, h=in_hole: truth(q) if h(q) else m.jacobian(q))
             row["other_errors"] = jacobian_errors(mate.jacobian, truth, postures)

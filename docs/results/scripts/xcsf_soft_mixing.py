@@ -6,7 +6,7 @@ Along a test path XCSF's Jacobian is piecewise constant: it jumps when an RF ent
 the match set (docs/results/xcsf.md, "How the learned Jacobian changes along the test paths").
 This replays every saved model's test tasks (learning off, the run's test controller) three
 times: with the plugin's own query (the fitness-weighted mean over the matching RFs with at
-least 2n samples; the replay must give the recorded AE, and is checked, as is that p = 0 gives
+least 2n samples; the replay must give the recorded metrics, and is checked, as is that p = 0 gives
 that query), and with the weight of each such RF multiplied by (1 - d^2)^p, d^2 its ellipsoidal
 distance to the query, p = 1 and 2. That weight falls to 0 at the RF's border, so J is
 continuous along the path; the RFs, their fitness and their local models are unchanged. Where no
@@ -18,7 +18,6 @@ API.
 from __future__ import annotations
 
 import glob
-import json
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -26,7 +25,7 @@ from pathlib import Path
 import numpy as np
 from kinlearn.experiment.results import write_json
 from kinlearn.learning import load
-from replay_common import folder_parts, replay_metrics
+from replay_common import check_replay, folder_parts, replay_metrics
 
 POWERS = (None, 1.0, 2.0)   # None: the plugin's own query
 
@@ -83,14 +82,13 @@ def replay(folder: str) -> list[dict[str, list[float]]]:
             q = task.q_start
             if not np.allclose(own(q), model.jacobian(q), rtol=0, atol=1e-12):
                 raise SystemExit(f"{path}: soft_query with p = 0 differs from the plugin's query")
-        with open(path.replace("model.npz", "result.json"), encoding="utf-8") as f:
-            recorded = json.load(f)["final"]
         row = {}
         for power in POWERS:
             jac = model.jacobian if power is None else soft_query(model, power)
-            row[str(power)] = replay_metrics(sc, parts, jac)[:3]
-        if not np.isclose(row["None"][2], recorded["ae_deg"], rtol=0, atol=1e-9):
-            raise SystemExit(f"{path}: replayed AE {row['None'][2]} != recorded {recorded['ae_deg']}")
+            metrics = replay_metrics(sc, parts, jac)
+            if power is None:
+                check_replay(path, metrics)
+            row[str(power)] = metrics[:3]
         print(path, row, flush=True)
         per_model.append(row)
     return per_model
