@@ -74,6 +74,11 @@ class XcsfCore:
             return int(self.params.closest_k)
         return -int(self.params.hole_k)
 
+    @property
+    def query_sigma(self) -> float:
+        """Kernel radius of a query's model in the holes (``hole_sigma``); 0: not that rule."""
+        return float(self.params.hole_sigma)
+
     def learn(self, x: FloatArray, u: FloatArray, y: FloatArray) -> int:
         """One learning iteration (x normalized); returns the match-set size.
 
@@ -118,7 +123,7 @@ class XcsfCore:
         """Fitness-weighted mean coefficients (d, k) at normalized x (a new array)."""
         out = np.empty((self.d, self.k))
         mixed_model_packed(*self.bufs, self.layout, x, min_exp, self.params.closest_match, out,
-                           self.query_ccm)
+                           self.query_ccm, self.query_sigma)
         return out
 
     def jacobian_joints(self, q: FloatArray, lo: FloatArray, scale: FloatArray,
@@ -126,14 +131,15 @@ class XcsfCore:
         """The transposed mixed model (k, d) at x = (q - lo) * scale (a new array)."""
         out = np.empty((self.k, self.d))
         jacobian_joints_packed(*self.bufs, self.layout, q, lo, scale, min_exp,
-                               self.params.closest_match, self._work, out, self.query_ccm)
+                               self.params.closest_match, self._work, out, self.query_ccm,
+                               self.query_sigma)
         return out
 
     def predict(self, x: FloatArray, u: FloatArray, min_exp: int = 0) -> FloatArray:
         """System prediction (k,) at normalized x with regressor u (a new array)."""
         out = np.empty(self.k)
         predict_packed(*self.bufs, self.layout, x, u, min_exp, self.params.closest_match,
-                       self._work, out, self.query_ccm)
+                       self._work, out, self.query_ccm, self.query_sigma)
         return out
 
     def predict_many(self, X: FloatArray, U: FloatArray, min_exp: int = 0) -> FloatArray:
@@ -141,7 +147,7 @@ class XcsfCore:
         out = np.empty((X.shape[0], self.k))
         predict_many_packed(*self.bufs, self.layout, np.ascontiguousarray(X),
                             np.ascontiguousarray(U), min_exp, self.params.closest_match, out,
-                            self.query_ccm)
+                            self.query_ccm, self.query_sigma)
         return out
 
     # --------------------------------------------------------------------- state

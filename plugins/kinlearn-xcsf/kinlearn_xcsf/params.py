@@ -161,6 +161,13 @@ class XcsfParams:
             (numClosestMatch 20), used only in the holes; threshold matching elsewhere, for
             predictions and Jacobians, from the start (``closest_k``, once condensation runs,
             takes precedence). 0 (default, the spec): the nearest RF [micro-classifiers].
+        hole_sigma: in a hole (as for ``hole_k``), the query's model is the mean of every RF
+            with the query's experience, each weighted by its fitness times
+            exp(-|x - c|^2 / hole_sigma^2), c its centre: the RBFN's Gaussian kernel (thesis
+            eq. 2.23; its radius there is 0.25), so that a query between RFs mixes its
+            neighbours by distance. Threshold matching elsewhere, from the start (``closest_k``
+            takes precedence once condensation runs). 0 (default, the spec): the nearest RF
+            [normalized input units, i.e. fractions of the input range].
         control_min_experience: RFs with fewer samples are left out of the Jacobian
             prediction (thesis 8.5.3: 2n = 14 for n = 7) [samples]; -1 means 2n.
     """
@@ -209,6 +216,7 @@ class XcsfParams:
     closest_match: bool = True
     closest_k: int = 0
     hole_k: int = 0
+    hole_sigma: float = 0.0
     control_min_experience: int = -1
 
     def __post_init__(self) -> None:
@@ -260,6 +268,12 @@ class XcsfParams:
         need(self.hole_k >= 0, "hole_k", "an integer >= 0 (micro-classifiers; 0: the nearest RF)")
         need(self.hole_k == 0 or self.closest_match, "hole_k",
              "0 when closest_match is false (hole_k replaces its nearest-RF fallback)")
+        need(self.hole_sigma >= 0 and math.isfinite(self.hole_sigma), "hole_sigma",
+             "a finite radius >= 0 (normalized input units; 0: the nearest RF)")
+        need(self.hole_sigma == 0 or self.closest_match, "hole_sigma",
+             "0 when closest_match is false (hole_sigma replaces its nearest-RF fallback)")
+        need(self.hole_sigma == 0 or self.hole_k == 0, "hole_sigma",
+             "0 when hole_k > 0 (one rule for the holes)")
 
     def n_alleles(self, n: int) -> int:
         """Number of mutable alleles l of an RF in n input dimensions."""

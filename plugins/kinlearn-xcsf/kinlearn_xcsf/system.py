@@ -169,13 +169,14 @@ def _copy_beta(pop: Population, j: int, out: np.ndarray) -> None:
 
 @njit(cache=True)
 def mixed_model(pop: Population, x: np.ndarray, min_exp: int, closest: bool,
-                out: np.ndarray, hole_micro: int = 0) -> int:
+                out: np.ndarray, hole_micro: int = 0, hole_sigma: float = 0.0) -> int:
     """Fitness-weighted mean of the local coefficients beta (d, k) at x, into ``out``.
 
     Order of fallbacks: matching RFs with exp >= min_exp; the nearest such RF (closest
     classifier), or with ``hole_micro`` > 0 the nearest such RFs up to that many
-    micro-classifiers (:func:`closest_model`); matching RFs of any experience; the nearest
-    RF; zeros. Returns the number of RFs that went into the mixture.
+    micro-classifiers (:func:`closest_model`), or with ``hole_sigma`` > 0 all such RFs
+    under a Gaussian kernel of their centres (:func:`kernel_model`); matching RFs of any
+    experience; the nearest RF; zeros. Returns the number of RFs that went into the mixture.
     """
     _zero(out)
     if pop.meta[SIZE] == 0:
@@ -191,6 +192,10 @@ def mixed_model(pop: Population, x: np.ndarray, min_exp: int, closest: bool,
         return nm
     if closest and hole_micro > 0:
         used = closest_model(pop, x, min_exp, hole_micro, out)
+        if used > 0:
+            return used
+    elif closest and hole_sigma > 0.0:
+        used = kernel_model(pop, x, min_exp, hole_sigma, out)
         if used > 0:
             return used
     elif closest:
@@ -257,26 +262,70 @@ def closest_model(pop: Population, x: np.ndarray, min_exp: int, k_micro: int,
 
 
 @njit(cache=True)
+def kernel_model(pop: Population, x: np.ndarray, min_exp: int, sigma: float,
+                 out: np.ndarray) -> int:
+    """Every RF with exp >= min_exp weighted by fitness * exp(-|x - c|^2 / sigma^2), into ``out``.
+
+    c is the RF's centre; the kernel is the RBFN's (thesis eq. 2.23 with radius sigma, in
+    normalized input units), so that a query between RFs mixes its neighbours by distance.
+    The exponent is taken relative to the nearest centre, which leaves the mean unchanged
+    and keeps it finite. Returns the number of RFs with a positive weight (0: no RF has that
+    experience; ``out`` is then zero).
+    """
+    _zero(out)
+    size = pop.meta[SIZE]
+    e2 = np.empty(size)
+    nearest = np.inf
+    for j in range(size):
+        e2[j] = -1.0
+        if pop.exp[j] >= min_exp:
+            s = 0.0
+            for i in range(x.shape[0]):
+                t = x[i] - pop.center[j, i]
+                s += t * t
+            e2[j] = s
+            nearest = min(nearest, s)
+    if nearest == np.inf:
+        return 0
+    inv = 1.0 / (sigma * sigma)
+    wsum = 0.0
+    used = 0
+    for j in range(size):
+        if e2[j] >= 0.0:
+            w = pop.fit[j] * np.exp(-(e2[j] - nearest) * inv)
+            if w > 0.0:
+                _add_scaled(out, w, pop.beta[j])
+                wsum += w
+                used += 1
+    if wsum > 0.0:
+        _scale(out, 1.0 / wsum)
+        return used
+    _zero(out)
+    return 0
+
+
+@njit(cache=True)
 def query_model(pop: Population, x: np.ndarray, min_exp: int, closest: bool, ccm: int,
-                out: np.ndarray) -> int:
+                out: np.ndarray, hole_sigma: float = 0.0) -> int:
     """The model a query uses.
 
     :func:`closest_model` if ``ccm`` > 0 (falling back to :func:`mixed_model` when no RF
     qualifies), else :func:`mixed_model`, with ``-ccm`` micro-classifiers of closest-classifier
-    matching in the holes if ``ccm`` < 0 (``hole_k``).
+    matching in the holes if ``ccm`` < 0 (``hole_k``), or the kernel of radius ``hole_sigma``
+    in the holes if that is > 0 (:func:`kernel_model`).
     """
     if ccm > 0:
         used = closest_model(pop, x, min_exp, ccm, out)
         if used > 0:
             return used
-    return mixed_model(pop, x, min_exp, closest, out, -ccm if ccm < 0 else 0)
+    return mixed_model(pop, x, min_exp, closest, out, -ccm if ccm < 0 else 0, hole_sigma)
 
 
 @njit(cache=True)
 def predict(pop: Population, x: np.ndarray, u: np.ndarray, min_exp: int, closest: bool,
-            work: np.ndarray, out: np.ndarray, ccm: int = 0) -> int:
+            work: np.ndarray, out: np.ndarray, ccm: int = 0, hole_sigma: float = 0.0) -> int:
     """System prediction y = beta_mix^T u into ``out`` (k,); ``work`` is a (d, k) buffer."""
-    used = query_model(pop, x, min_exp, closest, ccm, work)
+    used = query_model(pop, x, min_exp, closest, ccm, work, hole_sigma)
     d, k = work.shape
     for o in range(k):
         s = 0.0
@@ -288,11 +337,11 @@ def predict(pop: Population, x: np.ndarray, u: np.ndarray, min_exp: int, closest
 
 @njit(cache=True)
 def predict_many(pop: Population, X: np.ndarray, U: np.ndarray, min_exp: int, closest: bool,
-                 out: np.ndarray, ccm: int = 0) -> None:
+                 out: np.ndarray, ccm: int = 0, hole_sigma: float = 0.0) -> None:
     """Predict for every row of X (normalized inputs) and U (regressors) into out (N, k)."""
     work = np.empty((U.shape[1], out.shape[1]))
     for r in range(X.shape[0]):
-        predict(pop, X[r], U[r], min_exp, closest, work, out[r], ccm)
+        predict(pop, X[r], U[r], min_exp, closest, work, out[r], ccm, hole_sigma)
 
 
 # ---------------------------------------------------------------------------
@@ -328,10 +377,10 @@ def learn_joints_packed(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: np.n
 def jacobian_joints_packed(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: np.ndarray,
                            lay: np.ndarray, q: np.ndarray, lo: np.ndarray, scale: np.ndarray,
                            min_exp: int, closest: bool, work: np.ndarray,
-                           out: np.ndarray, ccm: int = 0) -> int:
+                           out: np.ndarray, ccm: int = 0, hole_sigma: float = 0.0) -> int:
     """Out (k, d) = the transpose of :func:`query_model` at (q - lo) * scale; ``work`` (d, k)."""
     used = query_model(unpack(f8, i8, f4, u1, lay), _normalized(q, lo, scale), min_exp,
-                       closest, ccm, work)
+                       closest, ccm, work, hole_sigma)
     d, k = work.shape
     for o in range(k):
         for a in range(d):
@@ -342,25 +391,30 @@ def jacobian_joints_packed(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: n
 @njit(cache=True)
 def mixed_model_packed(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: np.ndarray,
                        lay: np.ndarray, x: np.ndarray, min_exp: int, closest: bool,
-                       out: np.ndarray, ccm: int = 0) -> int:
+                       out: np.ndarray, ccm: int = 0, hole_sigma: float = 0.0) -> int:
     """:func:`query_model` on the packed population."""
-    return query_model(unpack(f8, i8, f4, u1, lay), x, min_exp, closest, ccm, out)
+    return query_model(unpack(f8, i8, f4, u1, lay), x, min_exp, closest, ccm, out,
+                       hole_sigma)
 
 
 @njit(cache=True)
 def predict_packed(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: np.ndarray,
                    lay: np.ndarray, x: np.ndarray, u: np.ndarray, min_exp: int,
-                   closest: bool, work: np.ndarray, out: np.ndarray, ccm: int = 0) -> int:
+                   closest: bool, work: np.ndarray, out: np.ndarray, ccm: int = 0,
+                   hole_sigma: float = 0.0) -> int:
     """:func:`predict` on the packed population."""
-    return predict(unpack(f8, i8, f4, u1, lay), x, u, min_exp, closest, work, out, ccm)
+    return predict(unpack(f8, i8, f4, u1, lay), x, u, min_exp, closest, work, out, ccm,
+                   hole_sigma)
 
 
 @njit(cache=True)
 def predict_many_packed(f8: np.ndarray, i8: np.ndarray, f4: np.ndarray, u1: np.ndarray,
                         lay: np.ndarray, X: np.ndarray, U: np.ndarray, min_exp: int,
-                        closest: bool, out: np.ndarray, ccm: int = 0) -> None:
+                        closest: bool, out: np.ndarray, ccm: int = 0,
+                        hole_sigma: float = 0.0) -> None:
     """:func:`predict_many` on the packed population."""
-    predict_many(unpack(f8, i8, f4, u1, lay), X, U, min_exp, closest, out, ccm)
+    predict_many(unpack(f8, i8, f4, u1, lay), X, U, min_exp, closest, out, ccm,
+                 hole_sigma)
 
 
 @njit(cache=True)

@@ -1,12 +1,13 @@
 """Closest-classifier matching at query time (`closest_k`, the Java XCSF's compaction type 1)."""
 
 import numpy as np
+import pytest
 from kinlearn.kinematics import Kinematics
 from kinlearn.learning import create
 from kinlearn.robots import load_robot
 from kinlearn.testing import kinematic_stream
 from kinlearn_xcsf.fields import sqdist_rows
-from kinlearn_xcsf.system import closest_model, mixed_model
+from kinlearn_xcsf.system import closest_model, kernel_model, mixed_model
 from xcsf_helpers import build, ref_sqdists
 
 
@@ -98,7 +99,20 @@ def test_closest_k_acts_on_queries_once_condensation_runs():
     assert changed >= 5 and size > 20
 
 
-def test_hole_k_mixes_the_nearest_rfs_only_where_no_experienced_rf_matches():
+def _kernel_reference(centers, exp, fit, beta, x, min_exp, sigma):
+    """The ``hole_sigma`` rule from scratch: fitness * exp(-|x - c|^2 / sigma^2) over the RFs.
+
+    The exponent is taken relative to the nearest centre (the same mean); returns the mean
+    and the number of RFs with a positive weight.
+    """
+    ok = exp >= min_exp
+    e2 = ((x - centers[ok]) ** 2).sum(axis=1)
+    w = fit[ok] * np.exp(-(e2 - e2.min()) / sigma**2)
+    return np.einsum("r,rdk->dk", w, beta[ok]) / w.sum(), int((w > 0).sum())
+
+
+@pytest.mark.parametrize("rule", ["hole_k", "hole_sigma"])
+def test_a_hole_rule_mixes_its_rfs_only_where_no_experienced_rf_matches(rule):
     rng = np.random.default_rng(5)
     n, k = 3, 2
     pop, (centers, radii, angles, num, exp, fit, beta) = _population(rng, 40, n, k)
@@ -106,34 +120,59 @@ def test_hole_k_mixes_the_nearest_rfs_only_where_no_experienced_rf_matches():
     holes = covered = 0
     for x in rng.uniform(-0.2, 1.2, (80, n)):
         for min_exp in (0, 14):
-            used = mixed_model(pop, x, min_exp, True, out, 20)
+            if rule == "hole_k":
+                used = mixed_model(pop, x, min_exp, True, out, 20)
+            else:
+                used = mixed_model(pop, x, min_exp, True, out, 0, 0.25)
             mixed_model(pop, x, min_exp, True, plain)
             d2 = ref_sqdists(centers, radii, angles, x)
             if np.any((d2 <= 1.0) & (exp >= min_exp)):      # covered: threshold matching
                 np.testing.assert_array_equal(out, plain)
                 covered += 1
-            else:                                           # a hole: the nearest up to 20
+                continue
+            if rule == "hole_k":                            # a hole: the nearest up to 20
                 ref, n_ref = _reference(centers, radii, angles, num, exp, fit, beta, x,
                                         min_exp, 20)
-                assert used == n_ref
-                np.testing.assert_allclose(out, ref, rtol=1e-12, atol=1e-12)
-                holes += 1
+            else:                                           # a hole: the kernel over all
+                ref, n_ref = _kernel_reference(centers, exp, fit, beta, x, min_exp, 0.25)
+            assert used == n_ref
+            np.testing.assert_allclose(out, ref, rtol=1e-12, atol=1e-12)
+            assert not np.allclose(out, plain)              # not the nearest RF's model
+            holes += 1
     assert holes > 20 and covered > 20
 
 
-def test_hole_k_changes_the_jacobian_in_holes_only():
+def test_the_kernel_rule_is_finite_far_from_every_centre_and_empty_without_experience():
+    rng = np.random.default_rng(9)
+    n, k = 3, 2
+    pop, (centers, _, _, _, exp, fit, beta) = _population(rng, 40, n, k)
+    out = np.empty((n, k))
+    far = np.full(n, 40.0)           # exp(-|x - c|^2 / sigma^2) underflows to 0 for every c
+    ref, n_ref = _kernel_reference(centers, exp, fit, beta, far, 0, 0.25)
+    assert kernel_model(pop, far, 0, 0.25, out) == n_ref and 1 <= n_ref < 40
+    assert np.all(np.isfinite(out))
+    np.testing.assert_allclose(out, ref, rtol=1e-12, atol=1e-12)
+    assert kernel_model(pop, centers[0], 10_000, 0.25, out) == 0 and not out.any()
+    ref, _ = _kernel_reference(centers, exp, fit, beta, centers[3], 0, 5.0)  # wide: all RFs
+    kernel_model(pop, centers[3], 0, 5.0, out)
+    np.testing.assert_allclose(out, ref, rtol=1e-12)
+
+
+@pytest.mark.parametrize(("params", "ccm", "sigma"),
+                         [({"hole_k": 20}, -20, 0.0), ({"hole_sigma": 0.25}, 0, 0.25)])
+def test_a_hole_rule_changes_the_jacobian_in_holes_only(params, ccm, sigma):
     robot = load_robot("arm7")
     spec = robot.spec(n_task=3, seed=0)
     samples = list(kinematic_stream(Kinematics(robot), spec, 3000, seed=4))
     arm = {"n_max": 600, "cover_radius_min": 0.3, "cover_radius_max": 0.3,   # the arm's RFs
            "control_min_experience": 2}
     plain = create("xcsf", spec, **arm)
-    hole = create("xcsf", spec, **arm, hole_k=20)
+    hole = create("xcsf", spec, **arm, **params)
     for s in samples:                  # open loop: learning never queries the Jacobian
         plain.learn(s)
         hole.learn(s)
     core = hole.impl.core
-    assert core.query_ccm == -20
+    assert (core.query_ccm, core.query_sigma) == (ccm, sigma)
     pop, size = core.pop, core.n_rfs
     min_exp = hole.impl._min_exp
     lo, scale = hole.impl._lo, hole.impl._scale
@@ -147,9 +186,22 @@ def test_hole_k_changes_the_jacobian_in_holes_only():
         if np.any((d2 <= 1.0) & (pop.exp[:size] >= min_exp)):
             np.testing.assert_array_equal(J, plain.jacobian(q))
             covered += 1
+            continue
+        ref = np.empty((7, 3))
+        if sigma:
+            assert kernel_model(pop, x, min_exp, sigma, ref) > 0
         else:
-            ref = np.empty((7, 3))
             assert closest_model(pop, x, min_exp, 20, ref) > 0
-            np.testing.assert_array_equal(J, ref.T)
-            holes += 1
+        np.testing.assert_array_equal(J, ref.T)
+        holes += 1
     assert holes >= 5 and covered >= 5
+
+
+@pytest.mark.parametrize(("params", "field"), [
+    ({"hole_sigma": -0.1}, "hole_sigma"), ({"hole_sigma": float("nan")}, "hole_sigma"),
+    ({"hole_sigma": 0.25, "hole_k": 20}, "hole_sigma"),
+    ({"hole_sigma": 0.25, "closest_match": False}, "hole_sigma")])
+def test_bad_hole_rules_are_refused_by_name(params, field):
+    spec = load_robot("arm7").spec(n_task=3, seed=0)
+    with pytest.raises(ValueError, match=field):
+        create("xcsf", spec, **params)
