@@ -1,30 +1,43 @@
-"""Per-task AE of two egocentric retests, split by whether a task goes near the phi = +-pi cut.
+"""Egocentric test tasks near the phi = +-pi cut: per-task AE of two retests, and row errors.
 
-python docs/results/scripts/ego_cut_tasks.py SCENARIO_YAML TEST_SEED A.json B.json
+python docs/results/scripts/ego_cut_tasks.py ae SCENARIO_YAML TEST_SEED A.json B.json
+python docs/results/scripts/ego_cut_tasks.py rows TEST_SEED FOLDER [FOLDER ...]
 
-A.json and B.json are `kinlearn retest DIR --test-seed TEST_SEED --per-task --json FILE`
-outputs of two folders (paired by run). A task is "near the cut" when its start or its target
-has |phi| > 150 deg (results.md, "How much the test set decides"). Prints, for each file, the
-median over runs of the mean AE over the cut tasks and over the others, and how many of the
-cut tasks / other tasks B has the lower AE on (mean over runs per task).
+A task is "near the cut" when its start or its target has |phi| > 150 deg (results.md, "How
+much the test set decides").
+
+``ae``: A.json and B.json are `kinlearn retest DIR --test-seed TEST_SEED --per-task --json FILE`
+outputs of two folders (paired by run). Prints, for each file, the median over runs of the mean
+AE over the cut tasks and over the others, and on how many of the cut tasks / other tasks B has
+the lower AE (mean over runs per task).
+
+``rows``: for every saved model of each results folder, the relative error of each row of its
+Jacobian (|J_i - J*_i| / |J*_i|, J* Pinocchio's) at the start postures of the test set's tasks;
+prints the median over the models of the median over the cut tasks and over the others.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import glob
 import json
 import sys
 
 import numpy as np
 from kinlearn.experiment.setup import parts_of
+from kinlearn.learning import load
 from kinlearn.scenario import load_scenario
 
 
-def near_cut(path: str, ts: int) -> np.ndarray:
-    """Per test task: whether its start or target has |phi| > 150 deg."""
+def test_parts(path: str, ts: int):  # noqa: ANN201 - kinlearn's setup parts
+    """The run-0 parts of the scenario at ``path`` with the test set ``ts``."""
     sc = load_scenario(path)
-    sc = dataclasses.replace(sc, protocol=dataclasses.replace(sc.protocol, test_seed=ts))
-    parts = parts_of(sc, 0)
+    return parts_of(dataclasses.replace(sc, protocol=dataclasses.replace(sc.protocol,
+                                                                          test_seed=ts)), 0)
+
+
+def near_cut(parts) -> np.ndarray:  # noqa: ANN001
+    """Per test task: whether its start or target has |phi| > 150 deg."""
     tk = parts.tk
     flags = []
     for task in parts.test_tasks:
@@ -37,12 +50,13 @@ def near_cut(path: str, ts: int) -> np.ndarray:
 def per_task_ae(path: str, ts: int) -> np.ndarray:
     """(runs, tasks) AE of a per-task retest file on test set ts."""
     rows = [r for r in json.load(open(path))["rows"] if r["test_seed"] == ts]
-    return np.array([[t["ae_deg"] for t in r["tasks"]] for r in sorted(rows, key=lambda r: r["run"])])
+    return np.array([[t["ae_deg"] for t in r["tasks"]]
+                     for r in sorted(rows, key=lambda r: r["run"])])
 
 
-if __name__ == "__main__":
-    scenario, ts, a_path, b_path = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4]
-    cut = near_cut(scenario, ts)
+def compare_ae(scenario: str, ts: int, a_path: str, b_path: str) -> None:
+    """The ``ae`` report."""
+    cut = near_cut(test_parts(scenario, ts))
     a, b = per_task_ae(a_path, ts), per_task_ae(b_path, ts)
     print(f"test set {ts}: {int(cut.sum())} of {cut.size} tasks near the cut")
     for name, ae in (("A", a), ("B", b)):
@@ -52,3 +66,32 @@ if __name__ == "__main__":
     better = b.mean(axis=0) < a.mean(axis=0)
     print(f"B lower (mean over runs) on {int(better[cut].sum())} of {int(cut.sum())} cut tasks "
           f"and {int(better[~cut].sum())} of {int((~cut).sum())} others")
+
+
+def row_errors(ts: int, folder: str) -> None:
+    """The ``rows`` report for one folder."""
+    parts = test_parts(f"{folder}/scenario.yaml", ts)
+    cut, truth = near_cut(parts), parts.tk.jacobian
+    per_model = []
+    for path in sorted(glob.glob(f"{folder}/runs/*/model.npz")):
+        model = load(path)
+        errors = []
+        for task in parts.test_tasks:
+            q = np.asarray(task.q_start)
+            J, T = model.jacobian(q), truth(q)
+            errors.append(np.linalg.norm(J - T, axis=1) / np.linalg.norm(T, axis=1))
+        errors = np.asarray(errors)
+        per_model.append((np.median(errors[cut], axis=0), np.median(errors[~cut], axis=0)))
+    print(f"{folder}: row errors (task rows in order), near the cut "
+          f"{np.round(np.median([m[0] for m in per_model], axis=0), 3).tolist()}, elsewhere "
+          f"{np.round(np.median([m[1] for m in per_model], axis=0), 3).tolist()}")
+
+
+if __name__ == "__main__":
+    if sys.argv[1] == "ae":
+        compare_ae(sys.argv[2], int(sys.argv[3]), sys.argv[4], sys.argv[5])
+    elif sys.argv[1] == "rows":
+        for name in sys.argv[3:]:
+            row_errors(int(sys.argv[2]), name)
+    else:
+        raise SystemExit(__doc__)
