@@ -35,7 +35,10 @@ from xcsf_soft_mixing import rf_distances
 Rule = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 
-def rules(model) -> tuple[Callable[[np.ndarray], np.ndarray], np.ndarray, dict[str, Rule]]:  # noqa: ANN001
+Distances = Callable[[np.ndarray], np.ndarray]
+
+
+def rules(model) -> tuple[Distances, np.ndarray, dict[str, Rule]]:  # noqa: ANN001
     """(q -> d^2 to every RF, experienced mask, {name: (q, d2) -> J})."""
     distances, ok = rf_distances(model)
     core = model.impl.core

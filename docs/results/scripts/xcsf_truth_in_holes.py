@@ -41,8 +41,9 @@ def main(folder: str, seeds: list[int]) -> dict[str, object]:
             model = load(path)
             distances, qualifies = rf_distances(model)
 
-            def jac(q: np.ndarray, m=model, dist=distances, ok=qualifies) -> np.ndarray:  # noqa: ANN001
-                return m.jacobian(q) if np.any(ok & (dist(q) <= 1.0)) else truth(q)
+            def jac(q: np.ndarray, m=model, dist=distances, ok=qualifies,  # noqa: ANN001
+                    true_j=truth) -> np.ndarray:
+                return m.jacobian(q) if np.any(ok & (dist(q) <= 1.0)) else true_j(q)
 
             own = replay_metrics(sc, parts, model.jacobian)
             if ts == sc0.protocol.test_seed:

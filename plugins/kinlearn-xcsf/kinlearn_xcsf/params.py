@@ -164,7 +164,7 @@ class XcsfParams:
         hole_sigma: in a hole (as for ``hole_k``), the query's model is the mean of every RF
             with the query's experience, each weighted by its fitness times
             exp(-|x - c|^2 / hole_sigma^2), c its centre: the RBFN's Gaussian kernel (thesis
-            eq. 2.23; its radius there is 0.25), so that a query between RFs mixes its
+            2.4; the RBFN's radius in thesis 8.5.2 is 0.25), so that a query between RFs mixes its
             neighbours by distance. Threshold matching elsewhere, from the start (``closest_k``
             takes precedence once condensation runs). 0 (default, the spec): the nearest RF
             [normalized input units, i.e. fractions of the input range].

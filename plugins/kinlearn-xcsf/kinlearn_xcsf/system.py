@@ -190,6 +190,7 @@ def mixed_model(pop: Population, x: np.ndarray, min_exp: int, closest: bool,
     if wsum > 0.0:
         _scale(out, 1.0 / wsum)
         return nm
+    ratios = False
     if closest and hole_micro > 0:
         used = closest_model(pop, x, min_exp, hole_micro, out)
         if used > 0:
@@ -200,6 +201,7 @@ def mixed_model(pop: Population, x: np.ndarray, min_exp: int, closest: bool,
             return used
     elif closest:
         box_ratios(pop, x)
+        ratios = True
         j = nearest_from_ratios(pop, x, min_exp)
         if j >= 0:
             _copy_beta(pop, j, out)
@@ -211,6 +213,8 @@ def mixed_model(pop: Population, x: np.ndarray, min_exp: int, closest: bool,
             _scale(out, 1.0 / wsum)
             return nm
         if closest:
+            if not ratios:          # the hole rules found no experienced RF: ratios for x
+                box_ratios(pop, x)
             j = nearest_from_ratios(pop, x, 0)
             if j >= 0:
                 _copy_beta(pop, j, out)
@@ -266,8 +270,8 @@ def kernel_model(pop: Population, x: np.ndarray, min_exp: int, sigma: float,
                  out: np.ndarray) -> int:
     """Every RF with exp >= min_exp weighted by fitness * exp(-|x - c|^2 / sigma^2), into ``out``.
 
-    c is the RF's centre; the kernel is the RBFN's (thesis eq. 2.23 with radius sigma, in
-    normalized input units), so that a query between RFs mixes its neighbours by distance.
+    c is the RF's centre; the kernel is the RBFN's (thesis 2.4, with radius sigma in normalized
+    input units), so that a query between RFs mixes its neighbours by distance.
     The exponent is taken relative to the nearest centre, which leaves the mean unchanged
     and keeps it finite. Returns the number of RFs with a positive weight (0: no RF has that
     experience; ``out`` is then zero).

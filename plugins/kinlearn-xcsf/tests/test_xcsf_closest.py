@@ -205,3 +205,21 @@ def test_bad_hole_rules_are_refused_by_name(params, field):
     spec = load_robot("arm7").spec(n_task=3, seed=0)
     with pytest.raises(ValueError, match=field):
         create("xcsf", spec, **params)
+
+
+@pytest.mark.parametrize("rule", [(20, 0.0), (0, 0.25)])
+def test_with_no_experienced_rf_a_hole_rule_falls_back_to_the_nearest_rf_of_any_experience(rule):
+    rng = np.random.default_rng(12)
+    n, k = 3, 2
+    pop, (centers, radii, angles, _, _, _, beta) = _population(rng, 40, n, k)
+    out = np.empty((n, k))
+    checked = 0
+    for x_before, x in zip(rng.uniform(-0.5, 1.5, (40, n)), rng.uniform(-0.5, 1.5, (40, n))):
+        d2 = ref_sqdists(centers, radii, angles, x)
+        if d2.min() <= 1.0:
+            continue                                   # matched: threshold matching applies
+        mixed_model(pop, x_before, 0, True, out)        # leaves the last query's box ratios
+        assert mixed_model(pop, x, 10_000, True, out, *rule) == 1
+        np.testing.assert_array_equal(out, beta[int(np.argmin(d2))])
+        checked += 1
+    assert checked > 10
