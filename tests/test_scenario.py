@@ -58,3 +58,14 @@ def test_resolved_scenario_round_trips():
     sc = load_scenario("arm7-egocentric-linear-forget")
     again = scenario_from_dict(yaml.safe_load(dump_scenario(sc)))
     assert again == sc
+
+
+@pytest.mark.parametrize("space", ["cartesian", "egocentric"])
+def test_the_wide_lwpr_scenarios_differ_from_the_shipped_ones_in_init_d_and_w_gen_only(space):
+    import dataclasses
+
+    base = load_scenario(f"arm7-{space}-lwpr")
+    wide = load_scenario(f"arm7-{space}-lwpr-wide")
+    assert wide.learner.params == {**base.learner.params, "init_D": 12.0, "w_gen": 0.3}
+    strip = {"name": "", "description": "", "learner": base.learner}
+    assert dataclasses.replace(wide, **strip) == dataclasses.replace(base, **strip)
