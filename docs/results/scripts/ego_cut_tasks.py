@@ -18,22 +18,13 @@ prints the median over the models of the median over the cut tasks and over the 
 
 from __future__ import annotations
 
-import dataclasses
 import glob
 import json
 import sys
 
 import numpy as np
-from kinlearn.experiment.setup import parts_of
 from kinlearn.learning import load
-from kinlearn.scenario import load_scenario
-
-
-def test_parts(path: str, ts: int):  # noqa: ANN201 - kinlearn's setup parts
-    """The run-0 parts of the scenario at ``path`` with the test set ``ts``."""
-    sc = load_scenario(path)
-    return parts_of(dataclasses.replace(sc, protocol=dataclasses.replace(sc.protocol,
-                                                                          test_seed=ts)), 0)
+from replay_common import scenario_parts
 
 
 def near_cut(parts) -> np.ndarray:  # noqa: ANN001
@@ -56,7 +47,7 @@ def per_task_ae(path: str, ts: int) -> np.ndarray:
 
 def compare_ae(scenario: str, ts: int, a_path: str, b_path: str) -> None:
     """The ``ae`` report."""
-    cut = near_cut(test_parts(scenario, ts))
+    cut = near_cut(scenario_parts(scenario, ts)[1])
     a, b = per_task_ae(a_path, ts), per_task_ae(b_path, ts)
     print(f"test set {ts}: {int(cut.sum())} of {cut.size} tasks near the cut")
     for name, ae in (("A", a), ("B", b)):
@@ -70,7 +61,7 @@ def compare_ae(scenario: str, ts: int, a_path: str, b_path: str) -> None:
 
 def row_errors(ts: int, folder: str) -> None:
     """The ``rows`` report for one folder."""
-    parts = test_parts(f"{folder}/scenario.yaml", ts)
+    parts = scenario_parts(f"{folder}/scenario.yaml", ts)[1]
     cut, truth = near_cut(parts), parts.tk.jacobian
     per_model = []
     for path in sorted(glob.glob(f"{folder}/runs/*/model.npz")):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from collections.abc import Callable, Iterator
 
@@ -12,10 +13,21 @@ from kinlearn.metrics import METRICS, task_metrics
 from kinlearn.scenario import Scenario, load_scenario
 
 
-def folder_parts(folder: str):  # noqa: ANN201 - kinlearn's setup parts
-    """The folder's scenario and its run-0 parts (test set, controller, task kinematics)."""
-    sc = load_scenario(f"{folder}/scenario.yaml")
+def scenario_parts(path: str, test_seed: int | None = None):  # noqa: ANN201 - setup parts
+    """A scenario file's scenario and its run-0 parts (test set, controller, task kinematics).
+
+    With ``test_seed``, the scenario's protocol test set is that seed's instead.
+    """
+    sc = load_scenario(path)
+    if test_seed is not None:
+        sc = dataclasses.replace(sc, protocol=dataclasses.replace(sc.protocol,
+                                                                  test_seed=test_seed))
     return sc, parts_of(sc, 0)
+
+
+def folder_parts(folder: str, test_seed: int | None = None):  # noqa: ANN201 - setup parts
+    """:func:`scenario_parts` of a results folder's ``scenario.yaml``."""
+    return scenario_parts(f"{folder}/scenario.yaml", test_seed)
 
 
 def run_record(model_path: str) -> dict:

@@ -17,7 +17,6 @@ plugin's object (as xcsf_soft_mixing.py): a diagnosis of this plugin, not public
 
 from __future__ import annotations
 
-import dataclasses
 import glob
 import json
 import sys
@@ -26,7 +25,6 @@ from pathlib import Path
 
 import numpy as np
 from kinlearn.experiment.results import write_json
-from kinlearn.experiment.setup import parts_of
 from kinlearn.jacobian_metrics import direction_error_deg, relative_error
 from kinlearn.learning import load
 from replay_common import folder_parts, replay_paths, run_record
@@ -86,9 +84,7 @@ def errors(pairs: list[tuple[np.ndarray, np.ndarray]]) -> list[float]:
 
 def main(folder: str, other: str, ts: int) -> dict[str, object]:
     """Per model the errors of every rule and of the paired RBFN model in XCSF's holes."""
-    sc0, _ = folder_parts(folder)
-    sc = dataclasses.replace(sc0, protocol=dataclasses.replace(sc0.protocol, test_seed=ts))
-    parts = parts_of(sc, 0)
+    sc, parts = folder_parts(folder, ts)
     truth = parts.tk.jacobian
     models = sorted(glob.glob(f"{folder}/runs/*/model.npz"))
     per_model = []

@@ -13,7 +13,6 @@ the run's recorded metrics, and is checked. Reads the population through the plu
 
 from __future__ import annotations
 
-import dataclasses
 import glob
 import json
 import sys
@@ -21,21 +20,20 @@ from pathlib import Path
 
 import numpy as np
 from kinlearn.experiment.results import write_json
-from kinlearn.experiment.setup import parts_of
 from kinlearn.learning import load
 from kinlearn.metrics import METRICS
+from kinlearn.scenario import load_scenario
 from replay_common import check_replay, folder_parts, replay_metrics
 from xcsf_soft_mixing import rf_distances
 
 
 def main(folder: str, seeds: list[int]) -> dict[str, object]:
     """Per test set and model: [GR, PE, AE, steps] as learned and with the truth in the holes."""
-    sc0, _ = folder_parts(folder)
+    own_seed = load_scenario(f"{folder}/scenario.yaml").protocol.test_seed
     models = sorted(glob.glob(f"{folder}/runs/*/model.npz"))
     rows = []
     for ts in seeds:
-        sc = dataclasses.replace(sc0, protocol=dataclasses.replace(sc0.protocol, test_seed=ts))
-        parts = parts_of(sc, 0)
+        sc, parts = folder_parts(folder, ts)
         truth = parts.tk.jacobian
         for path in models:
             model = load(path)
@@ -46,7 +44,7 @@ def main(folder: str, seeds: list[int]) -> dict[str, object]:
                 return m.jacobian(q) if np.any(ok & (dist(q) <= 1.0)) else true_j(q)
 
             own = replay_metrics(sc, parts, model.jacobian)
-            if ts == sc0.protocol.test_seed:
+            if ts == own_seed:
                 check_replay(path, own)
             rows.append({"test_seed": ts, "model": path, "own": own,
                          "truth_in_holes": replay_metrics(sc, parts, jac)})
