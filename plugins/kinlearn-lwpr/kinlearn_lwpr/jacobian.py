@@ -85,7 +85,8 @@ class LwprJacobian:
     def jacobian(self, q: FloatArray) -> FloatArray:
         """Learned J(q), shape (n_task, n_joints) [task unit / rad]."""
         z = self.norm.inputs(q)
-        Jz = self.model.slopes(z) if self.first_order else self.model.jacobian(z)[1]
+        slopes = self.first_order or self.params.zeroth_jacobian == "slopes"
+        Jz = self.model.slopes(z) if slopes else self.model.jacobian(z)[1]
         return self.norm.denormalize_jacobian(Jz)
 
     def predict(self, q: FloatArray, dq: FloatArray | None = None) -> tuple[FloatArray, FloatArray]:

@@ -21,6 +21,10 @@ class LwprParams:
         mode: ``"zeroth"`` learns x = f(q) from (q, x) and differentiates the
             prediction (thesis 8.5.4); ``"first"`` activates the RFs with q and
             learns local linear models dq -> dx without intercept (beyond the thesis).
+        zeroth_jacobian: zeroth order only: ``"full"`` (default) J is the derivative of
+            the weighted prediction, the weights' derivative included; ``"slopes"``: the
+            activation-weighted mean of the local models' slopes, the weights' derivative
+            left out (beyond the thesis; the first order's rule). A query-time choice.
         init_D: initial distance metric D = init_D * I of a new RF
             [1/normalized input unit^2]; the Gaussian's radius is 1/sqrt(init_D). Library
             default 25; thesis 8.5.4: 27 (on joints normalized to [0, 1], ~2159 RFs); the
@@ -81,6 +85,7 @@ class LwprParams:
     """
 
     mode: Literal["zeroth", "first"] = "zeroth"
+    zeroth_jacobian: Literal["full", "slopes"] = "full"
     init_D: float = 25.0
     init_D_diagonal: tuple[float, ...] = ()
     init_alpha: float = 50.0
@@ -114,6 +119,8 @@ class LwprParams:
 
         if self.mode not in ("zeroth", "first"):
             raise bad("mode", "'zeroth' or 'first'")
+        if self.zeroth_jacobian not in ("full", "slopes"):
+            raise bad("zeroth_jacobian", "'full' or 'slopes'")
         if self.joint_units not in ("range", "rad"):
             raise bad("joint_units", "'range' or 'rad'")
         if self.kernel not in ("gaussian", "bisquare"):

@@ -41,6 +41,29 @@ def test_weights_derivative_is_part_of_the_jacobian(planar2_samples):
     assert np.linalg.norm(slopes_only - learner.jacobian(q)) > 1e-3
 
 
+def test_slopes_jacobian_is_the_weighted_mean_of_the_local_slopes(planar2_samples):
+    """``zeroth_jacobian="slopes"``: sum_k w_k b_k / sum_k w_k, recomputed here from the RFs."""
+    from kinlearn_lwpr.layout import K_CENTER, K_DDIAG, SLOPE, TRUST
+
+    robot, samples = planar2_samples
+    full = _trained(robot, samples, init_D=200.0, cutoff=0.0)
+    slopes = _trained(robot, samples, init_D=200.0, cutoff=0.0, zeroth_jacobian="slopes")
+    st = full.model.store
+    for q in (np.array([0.3, -0.4]), np.array([-0.5, 0.2])):
+        z = full.norm.inputs(q)
+        full.model.slopes(z)  # the compiled query refreshes every active RF's slope
+        Jz = np.zeros((3, 2))
+        for d in range(3):
+            n_rf = full.model.rfs_per_output[d]
+            c, dd = st.kern[d, K_CENTER, :, :n_rf], st.kern[d, K_DDIAG, :, :n_rf]
+            w = np.exp(-0.5 * np.sum(dd * (z[:, None] - c) ** 2, axis=0))
+            w *= st.scal[d, :n_rf, TRUST] != 0
+            Jz[d] = w @ st.rfvec[d, :n_rf, SLOPE, :] / w.sum()
+        expected = full.norm.denormalize_jacobian(Jz)
+        np.testing.assert_allclose(slopes.jacobian(q), expected, rtol=1e-9, atol=1e-12)
+        assert np.linalg.norm(slopes.jacobian(q) - full.jacobian(q)) > 1e-3
+
+
 def test_jacobian_at_the_last_learned_point_matches_a_full_scan(planar2_samples):
     robot, samples = planar2_samples
     learner = _trained(robot, samples[:2000], init_D=200.0)

@@ -31,7 +31,7 @@ def test_every_field_is_documented():
 @pytest.mark.parametrize("field,value", [
     ("w_gen", 0.0), ("w_prune", 1.5), ("init_D", -1.0), ("init_lambda", 1.2),
     ("mode", "second"), ("kernel", "box"), ("penalty", -1e-3), ("norm_out", (0.0,)),
-    ("init_D_diagonal", (1.0, -2.0)), ("min_D", -1.0),
+    ("init_D_diagonal", (1.0, -2.0)), ("min_D", -1.0), ("zeroth_jacobian", "partial"),
 ])
 def test_bad_values_raise_config_error_naming_the_field(field, value):
     with pytest.raises(ConfigError) as exc:
