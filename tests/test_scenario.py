@@ -61,11 +61,15 @@ def test_resolved_scenario_round_trips():
 
 
 @pytest.mark.parametrize("space", ["cartesian", "egocentric"])
-def test_the_wide_lwpr_scenarios_differ_from_the_shipped_ones_in_init_d_and_w_gen_only(space):
+def test_the_wide_lwpr_scenarios_differ_from_the_shipped_ones_in_the_rf_and_jacobian_rule_only(
+        space):
+    """Session 21's wide setting: init_D 12, w_gen 0.3 and the library's full derivative."""
     import dataclasses
 
     base = load_scenario(f"arm7-{space}-lwpr")
     wide = load_scenario(f"arm7-{space}-lwpr-wide")
-    assert wide.learner.params == {**base.learner.params, "init_D": 12.0, "w_gen": 0.3}
+    assert base.learner.params["zeroth_jacobian"] == "slopes"
+    assert wide.learner.params == {**base.learner.params, "init_D": 12.0, "w_gen": 0.3,
+                                   "zeroth_jacobian": "full"}
     strip = {"name": "", "description": "", "learner": base.learner}
     assert dataclasses.replace(wide, **strip) == dataclasses.replace(base, **strip)

@@ -11,7 +11,7 @@ Cases (all seeds fixed):
 * ``bench``: the stream of ``kinlearn bench learner lwpr --set init_D=27`` (arm7
   Cartesian, uniform q, stream seed 1), learn + jacobian at the learned q, 30 k samples.
 * ``scenario``: the recorded protocol stream of ``arm7-cartesian-lwpr`` (seed 0; the
-  scenario's params, init_D 20 on radians), learn + jacobian, 30 k samples.
+  scenario's params until session 21, init_D 20 on radians), learn + jacobian, 30 k samples.
 * ``cross2d``: the regressor on the LWPR library's cross test (init_D 50, init_alpha 250,
   w_gen 0.2, uniform noise +-0.05), 20 k samples, learn_one, then predict_conf and gradient.
 * ``first``: first-order mode on the bench stream, 8 k samples.
