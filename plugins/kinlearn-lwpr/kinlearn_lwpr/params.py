@@ -24,7 +24,10 @@ class LwprParams:
         zeroth_jacobian: zeroth order only: ``"full"`` (default) J is the derivative of
             the weighted prediction, the weights' derivative included; ``"slopes"``: the
             activation-weighted mean of the local models' slopes, the weights' derivative
-            left out (beyond the thesis; the first order's rule). A query-time choice.
+            left out (beyond the thesis; the first order's rule). Read at every query, so it
+            steers the training controller too, and ``--learner-set`` can change it on a
+            saved model. Better on the arm7 protocol with narrow RFs (init_D 20-25 in
+            radians), worse with wide ones (docs/results/lwpr.md, session 22).
         init_D: initial distance metric D = init_D * I of a new RF
             [1/normalized input unit^2]; the Gaussian's radius is 1/sqrt(init_D). Library
             default 25; thesis 8.5.4: 27 (on joints normalized to [0, 1], ~2159 RFs); the
