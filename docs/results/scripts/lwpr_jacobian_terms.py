@@ -17,13 +17,13 @@ from __future__ import annotations
 
 import dataclasses
 import glob
-import json
 import sys
+from pathlib import Path
 
 import numpy as np
-from kinlearn.experiment.setup import parts_of
+from kinlearn.experiment.results import write_json
 from kinlearn.learning import load
-from kinlearn.scenario import load_scenario
+from replay_common import folder_parts
 
 
 def errors(learner, tk, postures: np.ndarray) -> dict[str, np.ndarray]:  # noqa: ANN001
@@ -52,16 +52,15 @@ def errors(learner, tk, postures: np.ndarray) -> dict[str, np.ndarray]:  # noqa:
 
 def main(folder: str, n_models: int = 6, out_path: str | None = None) -> None:
     """Print (and with ``out_path`` write as JSON) both posture sets' medians."""
-    sc = load_scenario(f"{folder}/scenario.yaml")
-    parts = parts_of(sc, 0)
+    _, parts = folder_parts(folder)
     lo, hi = parts.tk.robot.lower, parts.tk.robot.upper
     margin = 0.1 * (hi - lo)
     uniform = np.random.default_rng(0).uniform(lo + margin, hi - margin, size=(300, len(lo)))
     sets = {"test_starts": np.array([t.q_start for t in parts.test_tasks]), "uniform": uniform}
+    models = [load(p) for p in sorted(glob.glob(f"{folder}/runs/*/model.npz"))[:n_models]]
     report: dict[str, dict] = {}
     for set_name, postures in sets.items():
-        per_model = [errors(load(p), parts.tk, postures)
-                     for p in sorted(glob.glob(f"{folder}/runs/*/model.npz"))[:n_models]]
+        per_model = [errors(m, parts.tk, postures) for m in models]
         med = {k: np.median(np.array([m[k] for m in per_model]), axis=0).tolist()
                for k in per_model[0]}
         med["models"] = len(per_model)
@@ -71,8 +70,7 @@ def main(folder: str, n_models: int = 6, out_path: str | None = None) -> None:
               f"{np.round(med['full_rows'], 3)}, slopes {np.round(med['slopes_rows'], 3)}; "
               f"|J_wd|/|J| {med['wd']:.3f}, cos(J_wd, J - J_slopes) {med['wd_cos']:.3f}")
     if out_path:
-        with open(out_path, "w", encoding="utf-8") as f:
-            json.dump({"folder": folder, **report}, f, indent=1)
+        write_json(Path(out_path), {"folder": folder, **report})
 
 
 if __name__ == "__main__":
