@@ -86,7 +86,8 @@ class LwprJacobian:
         """Learned J(q), shape (n_task, n_joints) [task unit / rad]."""
         z = self.norm.inputs(q)
         slopes = self.first_order or self.params.zeroth_jacobian == "slopes"
-        Jz = self.model.slopes(z) if slopes else self.model.jacobian(z)[1]
+        Jz = (self.model.slopes(z, self.params.slopes_D_scale) if slopes
+              else self.model.jacobian(z)[1])
         return self.norm.denormalize_jacobian(Jz)
 
     def predict(self, q: FloatArray, dq: FloatArray | None = None) -> tuple[FloatArray, FloatArray]:

@@ -248,9 +248,12 @@ class LwprModel:
         jacobian(*self._query_pre, z, self._y, self._J, *self._query_post)
         return self._y, self._J
 
-    def slopes(self, z: FloatArray) -> FloatArray:
-        """First order: the weighted mean local slope at the context z, (n_out, n) (a view)."""
-        local_slopes(*self._query_pre, z, self._J, *self._query_post)
+    def slopes(self, z: FloatArray, dscale: float = 1.0) -> FloatArray:
+        """The weighted mean local slope at the (context) input z, (n_out, n) (a view).
+
+        ``dscale`` multiplies the RFs' D in the weights (``LwprParams.slopes_D_scale``).
+        """
+        local_slopes(*self._query_pre, z, self._J, *self._query_post, float(dscale))
         return self._J
 
     def get_state(self) -> dict[str, FloatArray]:

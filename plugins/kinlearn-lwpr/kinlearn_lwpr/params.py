@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Literal
 
@@ -28,6 +29,14 @@ class LwprParams:
             steers the training controller too, and ``--learner-set`` can change it on a
             saved model. Better on the arm7 protocol with narrow RFs (init_D 20-25 in
             radians), worse with wide ones (docs/results/lwpr.md, session 22).
+        slopes_D_scale: the kernel that weights the local slopes, as a factor on every RF's
+            D: w_k = w((z - c_k)^T (slopes_D_scale D_k) (z - c_k)). 1 (default) is the RF's own
+            kernel; 0.5 widens it by sqrt(2), so that J averages the slopes of more RFs. It
+            applies where J is the mean of the slopes (``zeroth_jacobian: slopes`` or
+            ``mode: first``), only to the Jacobian (RF creation, pruning, the updates and
+            the prediction keep D), and needs the Gaussian kernel when it is not 1. Read at
+            every query, so it steers the training controller too, and ``--learner-set`` can
+            change it on a saved model (beyond the library; docs/results/lwpr.md, session 23).
         init_D: initial distance metric D = init_D * I of a new RF
             [1/normalized input unit^2]; the Gaussian's radius is 1/sqrt(init_D). Library
             default 25; thesis 8.5.4: 27 (on joints normalized to [0, 1], ~2159 RFs); the
@@ -89,6 +98,7 @@ class LwprParams:
 
     mode: Literal["zeroth", "first"] = "zeroth"
     zeroth_jacobian: Literal["full", "slopes"] = "full"
+    slopes_D_scale: float = 1.0
     init_D: float = 25.0
     init_D_diagonal: tuple[float, ...] = ()
     init_alpha: float = 50.0
@@ -124,6 +134,17 @@ class LwprParams:
             raise bad("mode", "'zeroth' or 'first'")
         if self.zeroth_jacobian not in ("full", "slopes"):
             raise bad("zeroth_jacobian", "'full' or 'slopes'")
+        if not (isinstance(self.slopes_D_scale, (int, float))
+                and not isinstance(self.slopes_D_scale, bool)
+                and math.isfinite(self.slopes_D_scale) and self.slopes_D_scale > 0):
+            raise bad("slopes_D_scale", "a finite number > 0")
+        if self.slopes_D_scale != 1.0:
+            if self.mode == "zeroth" and self.zeroth_jacobian != "slopes":
+                raise bad("slopes_D_scale", "1 unless J is the mean of the slopes "
+                                            "(zeroth_jacobian: slopes, or mode: first)")
+            if self.kernel != "gaussian":
+                raise bad("slopes_D_scale", "1 with the bisquare kernel (other values need "
+                                            "the Gaussian)")
         if self.joint_units not in ("range", "rad"):
             raise bad("joint_units", "'range' or 'rad'")
         if self.kernel not in ("gaussian", "bisquare"):

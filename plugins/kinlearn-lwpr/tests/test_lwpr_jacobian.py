@@ -64,6 +64,60 @@ def test_slopes_jacobian_is_the_weighted_mean_of_the_local_slopes(planar2_sample
         assert np.linalg.norm(slopes.jacobian(q) - full.jacobian(q)) > 1e-3
 
 
+@pytest.mark.parametrize("cutoff_mode,cutoff", [("absolute", 0.0), ("absolute", 0.05),
+                                               ("relative", 0.05)])
+@pytest.mark.parametrize("scale", [0.5, 0.25, 2.0])
+def test_slopes_D_scale_weights_the_slopes_by_the_scaled_kernel(planar2_samples, cutoff_mode,
+                                                                cutoff, scale):
+    """w_k = exp(-d_k scale / 2) over the RFs above the cutoff of those weights, recomputed here.
+
+    Relative: the RFs with w_k > cutoff * w_t, w_t the scaled weight of the nearest trustworthy
+    RF; absolute: w_k > cutoff.
+    """
+    from kinlearn_lwpr.layout import K_CENTER, K_DDIAG, SLOPE, TRUST
+
+    robot, samples = planar2_samples
+    kw = {"init_D": 200.0, "cutoff": cutoff, "cutoff_mode": cutoff_mode,
+          "zeroth_jacobian": "slopes"}
+    own = _trained(robot, samples, **kw)
+    scaled = _trained(robot, samples, **kw, slopes_D_scale=scale)
+    st = own.model.store
+    rng = np.random.default_rng(3)
+    differ = []
+    for q in rng.uniform(robot.lower * 0.6, robot.upper * 0.6, size=(8, 2)):
+        z = own.norm.inputs(q)
+        own.model.slopes(z, 0.1)  # a wide query refreshes the slope of every RF it weights
+        Jz = np.zeros((3, 2))
+        for d in range(3):
+            n_rf = own.model.rfs_per_output[d]
+            c, dd = st.kern[d, K_CENTER, :, :n_rf], st.kern[d, K_DDIAG, :, :n_rf]
+            w = np.exp(-0.5 * scale * np.sum(dd * (z[:, None] - c) ** 2, axis=0))
+            trust = st.scal[d, :n_rf, TRUST] != 0
+            floor = cutoff * (w[trust].max() if cutoff_mode == "relative" else 1.0)
+            w = np.where(trust & (w > floor), w, 0.0)
+            Jz[d] = w @ st.rfvec[d, :n_rf, SLOPE, :] / w.sum()
+        np.testing.assert_allclose(scaled.jacobian(q), own.norm.denormalize_jacobian(Jz),
+                                   rtol=1e-9, atol=1e-12)
+        differ.append(np.linalg.norm(scaled.jacobian(q) - own.jacobian(q)))
+    assert max(differ) > 1e-4  # (where one RF alone passes the cutoff, both are its slope)
+
+
+def test_slopes_D_scale_is_read_at_every_query(planar2_samples):
+    """Setting it on a trained learner changes J and nothing else; 1 gives J back bit for bit."""
+    import dataclasses
+
+    robot, samples = planar2_samples
+    learner = _trained(robot, samples, init_D=200.0, cutoff=0.001, cutoff_mode="relative",
+                       zeroth_jacobian="slopes")
+    q = np.array([0.2, -0.3])
+    J1, x1 = learner.jacobian(q).copy(), learner.predict(q)[0].copy()
+    learner.params = dataclasses.replace(learner.params, slopes_D_scale=0.5)
+    assert np.linalg.norm(learner.jacobian(q) - J1) > 1e-4
+    np.testing.assert_array_equal(learner.predict(q)[0], x1)
+    learner.params = dataclasses.replace(learner.params, slopes_D_scale=1.0)
+    np.testing.assert_array_equal(learner.jacobian(q), J1)
+
+
 def test_jacobian_at_the_last_learned_point_matches_a_full_scan(planar2_samples):
     robot, samples = planar2_samples
     learner = _trained(robot, samples[:2000], init_D=200.0)

@@ -32,6 +32,7 @@ def test_every_field_is_documented():
     ("w_gen", 0.0), ("w_prune", 1.5), ("init_D", -1.0), ("init_lambda", 1.2),
     ("mode", "second"), ("kernel", "box"), ("penalty", -1e-3), ("norm_out", (0.0,)),
     ("init_D_diagonal", (1.0, -2.0)), ("min_D", -1.0), ("zeroth_jacobian", "partial"),
+    ("slopes_D_scale", 0.0), ("slopes_D_scale", float("nan")), ("slopes_D_scale", "wide"),
 ])
 def test_bad_values_raise_config_error_naming_the_field(field, value):
     with pytest.raises(ConfigError) as exc:
@@ -43,3 +44,19 @@ def test_unknown_parameter_lists_the_valid_ones():
     with pytest.raises(ConfigError) as exc:
         build_params(plugin.params, {"init_d": 27.0}, owner="learner 'lwpr'")
     assert "init_D" in str(exc.value)
+
+
+@pytest.mark.parametrize("others,needs", [
+    ({}, "zeroth_jacobian: slopes"),
+    ({"zeroth_jacobian": "full"}, "zeroth_jacobian: slopes"),
+    ({"zeroth_jacobian": "slopes", "kernel": "bisquare"}, "Gaussian"),
+])
+def test_slopes_D_scale_other_than_1_needs_the_slopes_and_the_gaussian(others, needs):
+    with pytest.raises(ConfigError) as exc:
+        build_params(LwprParams, {"slopes_D_scale": 0.5, **others}, owner="learner 'lwpr'")
+    assert "slopes_D_scale" in str(exc.value) and needs in str(exc.value)
+
+
+def test_slopes_D_scale_applies_in_the_first_order_mode():
+    assert build_params(LwprParams, {"slopes_D_scale": 0.5, "mode": "first"},
+                        owner="learner 'lwpr'").slopes_D_scale == 0.5
