@@ -63,13 +63,19 @@ def test_resolved_scenario_round_trips():
 @pytest.mark.parametrize("space", ["cartesian", "egocentric"])
 def test_the_wide_lwpr_scenarios_differ_from_the_shipped_ones_in_the_rf_and_jacobian_rule_only(
         space):
-    """Session 21's wide setting: init_D 12, w_gen 0.3 and the library's full derivative."""
+    """Session 21's wide setting: init_D 12, w_gen 0.3 and the library's full derivative.
+
+    The shipped scenarios weight the slopes by a wider kernel (session 23), which the full
+    derivative does not take: the wide ones leave slopes_D_scale at its default.
+    """
     import dataclasses
 
     base = load_scenario(f"arm7-{space}-lwpr")
     wide = load_scenario(f"arm7-{space}-lwpr-wide")
     assert base.learner.params["zeroth_jacobian"] == "slopes"
-    assert wide.learner.params == {**base.learner.params, "init_D": 12.0, "w_gen": 0.3,
+    assert base.learner.params["slopes_D_scale"] == 0.5
+    shared = {k: v for k, v in base.learner.params.items() if k != "slopes_D_scale"}
+    assert wide.learner.params == {**shared, "init_D": 12.0, "w_gen": 0.3,
                                    "zeroth_jacobian": "full"}
     strip = {"name": "", "description": "", "learner": base.learner}
     assert dataclasses.replace(wide, **strip) == dataclasses.replace(base, **strip)

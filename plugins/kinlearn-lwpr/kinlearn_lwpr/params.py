@@ -40,7 +40,8 @@ class LwprParams:
         init_D: initial distance metric D = init_D * I of a new RF
             [1/normalized input unit^2]; the Gaussian's radius is 1/sqrt(init_D). Library
             default 25; thesis 8.5.4: 27 (on joints normalized to [0, 1], ~2159 RFs); the
-            shipped arm7 scenarios: 20 on radians (docs/results/lwpr.md).
+            shipped arm7 scenarios: 30 (Cartesian) and 34 (egocentric) on radians, with
+            ``slopes_D_scale`` 0.5 (docs/results/lwpr.md).
         init_D_diagonal: optional per-input diagonal of the initial D (same unit);
             overrides ``init_D`` when given (``lwpr_set_init_D_diagonal``).
         init_alpha: initial learning rate of every element of M (D = M^T M)
