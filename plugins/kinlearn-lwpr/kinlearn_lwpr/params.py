@@ -135,6 +135,10 @@ class LwprParams:
             raise bad("mode", "'zeroth' or 'first'")
         if self.zeroth_jacobian not in ("full", "slopes"):
             raise bad("zeroth_jacobian", "'full' or 'slopes'")
+        if self.joint_units not in ("range", "rad"):
+            raise bad("joint_units", "'range' or 'rad'")
+        if self.kernel not in ("gaussian", "bisquare"):
+            raise bad("kernel", "'gaussian' or 'bisquare'")
         if not (isinstance(self.slopes_D_scale, (int, float))
                 and not isinstance(self.slopes_D_scale, bool)
                 and math.isfinite(self.slopes_D_scale) and self.slopes_D_scale > 0):
@@ -146,10 +150,6 @@ class LwprParams:
             if self.kernel != "gaussian":
                 raise bad("slopes_D_scale", "1 with the bisquare kernel (other values need "
                                             "the Gaussian)")
-        if self.joint_units not in ("range", "rad"):
-            raise bad("joint_units", "'range' or 'rad'")
-        if self.kernel not in ("gaussian", "bisquare"):
-            raise bad("kernel", "'gaussian' or 'bisquare'")
         if self.cutoff_mode not in ("absolute", "relative"):
             raise bad("cutoff_mode", "'absolute' or 'relative'")
         for name in ("init_D", "init_alpha", "meta_rate", "init_S2"):

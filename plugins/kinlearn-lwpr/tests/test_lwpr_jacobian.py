@@ -102,6 +102,33 @@ def test_slopes_D_scale_weights_the_slopes_by_the_scaled_kernel(planar2_samples,
     assert max(differ) > 1e-4  # (where one RF alone passes the cutoff, both are its slope)
 
 
+@pytest.mark.parametrize("diag_only", [True, False], ids=["diag", "full-metric"])
+@pytest.mark.parametrize("mode", ["zeroth", "first"])
+def test_slopes_D_scale_equals_the_same_model_with_every_D_scaled(planar2_samples, diag_only,
+                                                                  mode):
+    """J with slopes_D_scale a is J of a twin whose stored D (and M, by sqrt(a)) is a times D."""
+    from kinlearn_lwpr.layout import D_METRIC, K_DDIAG, M_CHOL
+
+    robot, samples = planar2_samples
+    a = 0.5
+    kw = {"init_D": 200.0, "cutoff": 0.001, "cutoff_mode": "relative", "diag_only": diag_only,
+          "mode": mode, "zeroth_jacobian": "slopes"}
+    learner = _trained(robot, samples, **kw)
+    state = learner.get_state()
+    twin_state = {k: v.copy() for k, v in state.items()}
+    twin_state["kern"][:, :, K_DDIAG] *= a
+    twin_state["metric"][:, :, M_CHOL] *= np.sqrt(a)
+    twin_state["metric"][:, :, D_METRIC] *= a
+    twin = LwprJacobian(robot.spec(3, 0), LwprParams(**kw))
+    twin.set_state(twin_state)
+    scaled = LwprJacobian(robot.spec(3, 0), LwprParams(**kw, slopes_D_scale=a))
+    scaled.set_state(state)
+    rng = np.random.default_rng(4)
+    for q in rng.uniform(robot.lower * 0.6, robot.upper * 0.6, size=(8, 2)):
+        np.testing.assert_allclose(scaled.jacobian(q), twin.jacobian(q), rtol=1e-9, atol=1e-12)
+    assert np.linalg.norm(scaled.jacobian(q) - learner.jacobian(q)) > 1e-4
+
+
 def test_slopes_D_scale_is_read_at_every_query(planar2_samples):
     """Setting it on a trained learner changes J and nothing else; 1 gives J back bit for bit."""
     import dataclasses
