@@ -61,3 +61,24 @@ def check_replay(model_path: str, metrics: list[float]) -> None:
     if not all(np.isclose(metrics[i], recorded[k], rtol=0, atol=1e-9)
                for i, k in enumerate(METRICS)):
         raise SystemExit(f"{model_path}: replay gives {metrics}, recorded {recorded}")
+
+
+def factor_summary(per_model: list[dict[str, list[float]]], factors: list[float],
+                   label: str) -> dict[str, dict[str, float | int]]:
+    """Per factor: the median metrics over the models and the paired counts against factor 1.
+
+    ``per_model`` holds, per model, the :func:`replay_metrics` of each factor under ``str(f)``;
+    factor 1 must be among them. Prints one line per factor, ``label`` first.
+    """
+    base = np.array([m[str(1.0)] for m in per_model])
+    summary: dict[str, dict[str, float | int]] = {}
+    for f in factors:
+        x = np.array([m[str(f)] for m in per_model])
+        summary[str(f)] = {**{f"median_{k}": float(np.median(x[:, i]))
+                              for i, k in enumerate(METRICS)},
+                           "higher_pe": int(np.sum(x[:, 1] > base[:, 1])),
+                           "lower_ae": int(np.sum(x[:, 2] < base[:, 2]))}
+        print(f"{label} {f}: " + ", ".join(
+            f"{k} {v:.2f}" if isinstance(v, float) else f"{k} {v}"
+            for k, v in summary[str(f)].items()), flush=True)
+    return summary

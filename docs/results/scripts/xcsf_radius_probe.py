@@ -16,12 +16,10 @@ import glob
 import sys
 from pathlib import Path
 
-import numpy as np
 from kinlearn.experiment.results import write_json
 from kinlearn.learning import load
-from kinlearn.metrics import METRICS
 from kinlearn.scenario import load_scenario
-from replay_common import check_replay, folder_parts, replay_metrics
+from replay_common import check_replay, factor_summary, folder_parts, replay_metrics
 
 
 def replay(folder: str, test_seed: int, factors: list[float]) -> list[dict[str, list[float]]]:
@@ -50,16 +48,6 @@ if __name__ == "__main__":
     folder, test_seed, out = sys.argv[1], int(sys.argv[2]), sys.argv[4]
     factors = sorted({1.0, *(float(a) for a in sys.argv[3].split(","))})
     per_model = replay(folder, test_seed, factors)
-    base = np.array([m[str(1.0)] for m in per_model])
-    summary = {}
-    for r in factors:
-        x = np.array([m[str(r)] for m in per_model])
-        summary[str(r)] = {**{f"median_{k}": float(np.median(x[:, i]))
-                              for i, k in enumerate(METRICS)},
-                           "higher_pe": int(np.sum(x[:, 1] > base[:, 1])),
-                           "lower_ae": int(np.sum(x[:, 2] < base[:, 2]))}
-        print(f"radii x {r}: " + ", ".join(
-            f"{k} {v:.2f}" if isinstance(v, float) else f"{k} {v}"
-            for k, v in summary[str(r)].items()), flush=True)
+    summary = factor_summary(per_model, factors, "radii x")
     write_json(Path(out), {"folder": folder, "test_seed": test_seed, "factors": factors,
                            "summary": summary, "per_model": per_model})
