@@ -14,41 +14,19 @@ kernel for the slopes").
 from __future__ import annotations
 
 import dataclasses
-import glob
-import sys
-from pathlib import Path
+from collections.abc import Callable
 
-from kinlearn.experiment.results import write_json
+import numpy as np
 from kinlearn.learning import load
-from kinlearn.scenario import load_scenario
-from replay_common import check_replay, factor_summary, folder_parts, replay_metrics
+from replay_common import factor_main
 
 
-def replay(folder: str, test_seed: int, scales: list[float]) -> list[dict[str, list[float]]]:
-    """Per model and factor: the mean test metrics (kinlearn.metrics.METRICS order)."""
-    own_set = test_seed == load_scenario(f"{folder}/scenario.yaml").protocol.test_seed
-    sc, parts = folder_parts(folder, test_seed)
-    per_model = []
-    for path in sorted(glob.glob(f"{folder}/runs/*/model.npz")):
-        model = load(path)
-        base = model.impl.params
-        row = {}
-        for a in scales:
-            model.impl.params = dataclasses.replace(base, slopes_D_scale=a)
-            row[str(a)] = replay_metrics(sc, parts, model.jacobian)
-        if own_set:
-            check_replay(path, row[str(1.0)])
-        print(path, {a: [round(v, 2) for v in m] for a, m in row.items()}, flush=True)
-        per_model.append(row)
-    return per_model
+def jacobian_at(path: str, scale: float) -> Callable[[np.ndarray], np.ndarray]:
+    """The saved model's J with ``slopes_D_scale`` set to ``scale``."""
+    model = load(path)
+    model.impl.params = dataclasses.replace(model.impl.params, slopes_D_scale=scale)
+    return model.jacobian
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 5:
-        raise SystemExit(__doc__)
-    folder, test_seed, out = sys.argv[1], int(sys.argv[2]), sys.argv[4]
-    scales = sorted({1.0, *(float(a) for a in sys.argv[3].split(","))}, reverse=True)
-    per_model = replay(folder, test_seed, scales)
-    summary = factor_summary(per_model, scales, "slopes_D_scale")
-    write_json(Path(out), {"folder": folder, "test_seed": test_seed, "scales": scales,
-                           "summary": summary, "per_model": per_model})
+    factor_main(__doc__, "slopes_D_scale", "scales", jacobian_at, descending=True)

@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import dataclasses
+import glob
 import json
+import sys
 from collections.abc import Callable, Iterator
+from pathlib import Path
 
 import numpy as np
 from kinlearn.control import reach
+from kinlearn.experiment.results import write_json
 from kinlearn.experiment.setup import parts_of
 from kinlearn.metrics import METRICS, task_metrics
 from kinlearn.scenario import Scenario, load_scenario
@@ -82,3 +86,37 @@ def factor_summary(per_model: list[dict[str, list[float]]], factors: list[float]
             f"{k} {v:.2f}" if isinstance(v, float) else f"{k} {v}"
             for k, v in summary[str(f)].items()), flush=True)
     return summary
+
+
+def replay_factors(folder: str, test_seed: int, factors: list[float],
+                   jacobian_at: Callable[[str, float], Callable[[np.ndarray], np.ndarray]],
+                   ) -> list[dict[str, list[float]]]:
+    """Per saved model and factor: :func:`replay_metrics` of ``jacobian_at(model_path, f)``.
+
+    The folder's models replay test set ``test_seed``; at the folder's own test seed, factor 1
+    must give the recorded metrics (:func:`check_replay`).
+    """
+    own_set = test_seed == load_scenario(f"{folder}/scenario.yaml").protocol.test_seed
+    sc, parts = folder_parts(folder, test_seed)
+    per_model = []
+    for path in sorted(glob.glob(f"{folder}/runs/*/model.npz")):
+        row = {str(f): replay_metrics(sc, parts, jacobian_at(path, f)) for f in factors}
+        if own_set:
+            check_replay(path, row[str(1.0)])
+        print(path, {f: [round(v, 2) for v in m] for f, m in row.items()}, flush=True)
+        per_model.append(row)
+    return per_model
+
+
+def factor_main(doc: str, label: str, list_key: str,
+                jacobian_at: Callable[[str, float], Callable[[np.ndarray], np.ndarray]],
+                descending: bool = False) -> None:
+    """``SCRIPT RESULTS_DIR TEST_SEED FACTORS OUT.json``: replay, summarize, write the JSON."""
+    if len(sys.argv) != 5:
+        raise SystemExit(doc)
+    folder, test_seed, out = sys.argv[1], int(sys.argv[2]), sys.argv[4]
+    factors = sorted({1.0, *(float(a) for a in sys.argv[3].split(","))}, reverse=descending)
+    per_model = replay_factors(folder, test_seed, factors, jacobian_at)
+    summary = factor_summary(per_model, factors, label)
+    write_json(Path(out), {"folder": folder, "test_seed": test_seed, list_key: factors,
+                           "summary": summary, "per_model": per_model})

@@ -12,42 +12,21 @@ a plugin parameter.
 
 from __future__ import annotations
 
-import glob
-import sys
-from pathlib import Path
+from collections.abc import Callable
 
-from kinlearn.experiment.results import write_json
+import numpy as np
 from kinlearn.learning import load
-from kinlearn.scenario import load_scenario
-from replay_common import check_replay, factor_summary, folder_parts, replay_metrics
+from replay_common import factor_main
 
 
-def replay(folder: str, test_seed: int, factors: list[float]) -> list[dict[str, list[float]]]:
-    """Per model and factor: the mean test metrics (kinlearn.metrics.METRICS order)."""
-    own_set = test_seed == load_scenario(f"{folder}/scenario.yaml").protocol.test_seed
-    sc, parts = folder_parts(folder, test_seed)
-    per_model = []
-    for path in sorted(glob.glob(f"{folder}/runs/*/model.npz")):
-        row = {}
-        for r in factors:
-            model = load(path)
-            state = model.impl.get_state()
-            state["radii"] = state["radii"] * r
-            model.impl.set_state(state)
-            row[str(r)] = replay_metrics(sc, parts, model.jacobian)
-        if own_set:
-            check_replay(path, row[str(1.0)])
-        print(path, {r: [round(v, 2) for v in m] for r, m in row.items()}, flush=True)
-        per_model.append(row)
-    return per_model
+def jacobian_at(path: str, factor: float) -> Callable[[np.ndarray], np.ndarray]:
+    """The saved model's J with every RF's radii multiplied by ``factor``."""
+    model = load(path)
+    state = model.impl.get_state()
+    state["radii"] = state["radii"] * factor
+    model.impl.set_state(state)
+    return model.jacobian
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 5:
-        raise SystemExit(__doc__)
-    folder, test_seed, out = sys.argv[1], int(sys.argv[2]), sys.argv[4]
-    factors = sorted({1.0, *(float(a) for a in sys.argv[3].split(","))})
-    per_model = replay(folder, test_seed, factors)
-    summary = factor_summary(per_model, factors, "radii x")
-    write_json(Path(out), {"folder": folder, "test_seed": test_seed, "factors": factors,
-                           "summary": summary, "per_model": per_model})
+    factor_main(__doc__, "radii x", "factors", jacobian_at)
