@@ -284,8 +284,9 @@ def local_slopes(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: 
     ``dscale`` multiplies every RF's D in the weights (``slopes_D_scale``): the weights are
     w(dscale * d_k) and the cutoff applies to them, for the relative rule against
     w(dscale * d_t) of the query's nearest trustworthy RF. With the Gaussian kernel
-    (required unless dscale is 1) w(a d) > c w(a d_t) is d < d_t - 2 ln(c) / a, the
-    relative set of the cutoff c^(1/a); the absolute rule's limit is limit / a.
+    (required unless dscale is 1) w(a d) = w(d)^a, so w(a d) > c w(a d_t) and w(a d) > c are
+    the unscaled rules with the cutoff c^(1/a): the set is found and filtered on the RFs' own
+    weights, and only the weights of the mean are scaled.
     """
     n = z.shape[0]
     kind = int(cfg[C_KERNEL])
@@ -294,30 +295,22 @@ def local_slopes(kern: np.ndarray, metric: np.ndarray, proj: np.ndarray, rfvec: 
     cut = cfg[C_CUTOFF]
     limit = cutoff_limit(cfg)
     scaled = dscale != 1.0
-    cut_set = cut
-    limit_set = limit
-    if scaled:
-        if relative:
-            cut_set = cut ** (1.0 / dscale) if cut > 0.0 else 0.0
-        else:
-            limit_set = limit / dscale
+    if scaled and cut > 0.0:
+        cut = cut ** (1.0 / dscale)
+        limit = distance_limit(kind, cut)
     for d in range(J_out.shape[0]):
         sum_w = 0.0
         for i in range(n):
             J_out[d, i] = 0.0
-        n_act, w_floor = _support(kern, metric, scal, count, kind, diag_only, d, z, limit_set,
-                                  cut_set, relative, idx, dist, cand, n_cand, cand_z)
-        if scaled and relative and n_act > 0:
-            d_t = np.inf
-            for a in range(n_act):
-                if scal[d, idx[a], TRUST] != 0.0 and dist[a] < d_t:
-                    d_t = dist[a]
-            w_floor = cut * activation(kind, dscale * d_t)[0]
+        n_act, w_floor = _support(kern, metric, scal, count, kind, diag_only, d, z, limit, cut,
+                                  relative, idx, dist, cand, n_cand, cand_z)
         for a in range(n_act):
             k = idx[a]
-            w = activation(kind, dscale * dist[a] if scaled else dist[a])[0]
+            w = activation(kind, dist[a])[0]
             if w <= w_floor or scal[d, k, TRUST] == 0.0:
                 continue
+            if scaled:
+                w = activation(kind, dscale * dist[a])[0]
             ensure_slope(proj, rfvec, scal, d, k, n)
             for i in range(n):
                 J_out[d, i] += w * rfvec[d, k, SLOPE, i]
